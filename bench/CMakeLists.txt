@@ -1,0 +1,2 @@
+add_executable(bench_throughput_1d throughput_1d.cpp)
+target_link_libraries(bench_throughput_1d PRIVATE ignis_core benchmark::benchmark)

@@ -1,0 +1,39 @@
+// The Wendland kernel of Eq. 2.2, support 2h, in 1, 2 and 3 dimensions.
+#pragma once
+#include <numbers>
+
+namespace ignis::sph {
+
+template <int D>
+struct Wendland {
+  static_assert(D >= 1 && D <= 3);
+  static constexpr double C = D == 1   ? 3.0 / 64.0
+                              : D == 2 ? 7.0 / (64.0 * std::numbers::pi)
+                                       : 21.0 / (256.0 * std::numbers::pi);
+  static constexpr double support = 2.0;  // in units of h
+
+  static double h_pow_D(double h) {
+    if constexpr (D == 1) return h;
+    else if constexpr (D == 2) return h * h;
+    else return h * h * h;
+  }
+
+  // W(r, h).
+  static double value(double r, double h) {
+    const double v = r / h;
+    if (v >= 2.0) return 0.0;
+    const double t = 2.0 - v, t2 = t * t;
+    return C / h_pow_D(h) * t2 * t2 * (1.0 + 2.0 * v);
+  }
+
+  // (dW/dr)/r, so that grad_a W_ab = r_ab * gradient_factor: no square root on the pair path.
+  // d/dv [(2-v)^4 (1+2v)] = -10 v (2-v)^3.
+  static double gradient_factor(double r, double h) {
+    const double v = r / h;
+    if (v >= 2.0) return 0.0;
+    const double t = 2.0 - v;
+    return -10.0 * C * t * t * t / (h_pow_D(h) * h * h);
+  }
+};
+
+}  // namespace ignis::sph

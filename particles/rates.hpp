@@ -1,0 +1,128 @@
+// The SPH equations of motion (Eqs. 2.23-2.26) over a half pair list.
+//
+// Choices where the report is silent or needs care (docs/physics.md):
+// - alpha_ab, lambda_ab, c_ab and rho_ab are pair means, so every pair term is antisymmetric
+//   and mass, momentum and energy are conserved to round-off by the rates.
+// - conductivity uses m_b / rho_ab (Price 2008) and the diffusive sign; Eq. 2.26 as printed
+//   would conduct heat from cold to hot.
+// - across a material interface there is contact, not cohesion: pressures enter the pair
+//   force as max(P, 0) when `contact_no_tension`, and neither conductivity, XSPH nor the
+//   Laplacian of e couple two materials.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "particles/dissipation.hpp"
+#include "particles/kernel.hpp"
+#include "particles/neighbours.hpp"
+#include "particles/particle_set.hpp"
+
+namespace ignis::sph {
+
+struct SphParams {
+  double xsph_chi = 0.5;
+  bool contact_no_tension = true;
+  DissipationParams dissipation;
+};
+
+template <int D>
+void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphParams& prm,
+                   Rates<D>& r) {
+  using K = Wendland<D>;
+  const std::size_t n = p.size();
+  r.resize(n, pairs.size());
+  for (std::size_t a = 0; a < n; ++a) r.v_sig[a] = p.c[a];
+  const double eps = prm.dissipation.epsilon;
+  const double chi = prm.xsph_chi;
+
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+    const Vec<D> rab = p.x[a] - p.x[b];
+    const double r2 = rab.squaredNorm();
+    const double h_ab = 0.5 * (p.h[a] + p.h[b]);
+    const double dist = std::sqrt(r2);
+    const double F = K::gradient_factor(dist, h_ab);  // grad_a W_ab = rab * F
+    if (F == 0.0) continue;
+    const Vec<D> vab = p.v[a] - p.v[b];
+    const double vdotr = vab.dot(rab);
+    const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
+    const double c_ab = 0.5 * (p.c[a] + p.c[b]);
+    const bool same = p.material[a] == p.material[b];
+
+    double Pa = p.P[a], Pb = p.P[b];
+    if (!same && prm.contact_no_tension) {
+      Pa = std::max(Pa, 0.0);
+      Pb = std::max(Pb, 0.0);
+    }
+    const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr, r2,
+                                eps);
+    const double term = Pa / (p.rho[a] * p.rho[a]) + Pb / (p.rho[b] * p.rho[b]) + Pi;
+    const Vec<D> g = -term * F * rab;
+    r.g[k] = g;
+    r.dv[a] += p.m[b] * g;
+    r.dv[b] -= p.m[a] * g;
+    const double work = 0.5 * term * vdotr * F;
+    r.de[a] += p.m[b] * work;
+    r.de[b] += p.m[a] * work;
+
+    const double vF = vdotr * F;
+    r.drho[a] += p.rho[a] * p.m[b] / p.rho[b] * vF;
+    r.drho[b] += p.rho[b] * p.m[a] / p.rho[a] * vF;
+
+    const double vsig = c_ab - 2.0 * vdotr / std::max(dist, 1e-300);
+    r.v_sig[a] = std::max(r.v_sig[a], vsig);
+    r.v_sig[b] = std::max(r.v_sig[b], vsig);
+
+    if (!same) continue;
+    const double de_ab = p.e[a] - p.e[b];
+    const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
+    if (lambda_ab > 0.0) {
+      const double cond = lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist * F /
+                          rho_ab;
+      r.de_conduction[a] += p.m[b] * cond;
+      r.de_conduction[b] -= p.m[a] * cond;
+    }
+    r.lap_e[a] += 2.0 * p.m[b] / p.rho[b] * de_ab * F;
+    r.lap_e[b] -= 2.0 * p.m[a] / p.rho[a] * de_ab * F;
+    if (chi > 0.0) {
+      const double w = chi * K::value(dist, h_ab) / rho_ab;
+      r.dx[a] -= p.m[b] * w * vab;
+      r.dx[b] += p.m[a] * w * vab;
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    r.dx[a] += p.v[a];
+    r.de[a] += r.de_conduction[a];
+  }
+}
+
+// The heating rate of the pair forces g of `pairs` if the particles moved with velocities u:
+// de_i/dt = -1/2 sum_j m_j g_ij . (u_i - u_j), the same split as Eq. 2.26.
+template <int D>
+void add_work_rate(const PairList& pairs, const std::vector<Vec<D>>& g, const std::vector<double>& m,
+                   const std::vector<Vec<D>>& u, double scale, std::vector<double>& de) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+    const double w = -0.5 * scale * g[k].dot(u[a] - u[b]);
+    de[a] += m[b] * w;
+    de[b] += m[a] * w;
+  }
+}
+
+// d(alpha)/dt and d(lambda)/dt of the variable switches at the current state and rates.
+template <int D>
+void switch_rates(const ParticleSet<D>& p, const Rates<D>& r, const DissipationParams& d,
+                  std::vector<double>& dalpha, std::vector<double>& dlambda) {
+  const std::size_t n = p.size();
+  dalpha.resize(n);
+  dlambda.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const double tau = p.h[a] / (d.decay_C * r.v_sig[a]);
+    const double compression = std::max(r.drho[a] / p.rho[a], 0.0);  // max(-div v, 0)
+    dalpha[a] = switch_rate(p.alpha[a], d.alpha_min, d.alpha_max, d.A, d.kappa, compression, tau);
+    const double src = conduction_source(p.h[a], r.lap_e[a], p.e[a], p.c[a], d.epsilon);
+    dlambda[a] = switch_rate(p.lambda[a], d.lambda_min, d.lambda_max, d.A_u, d.kappa_u, src, tau);
+  }
+}
+
+}  // namespace ignis::sph

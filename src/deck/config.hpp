@@ -1,0 +1,49 @@
+// The typed configuration of a run, read once from a validated deck (deck units converted to
+// the code's mm, us, g/cm^3, GPa, kJ/g here and nowhere else).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "particles/rates.hpp"
+#include "src/deck/deck.hpp"
+#include "src/materials/eos.hpp"
+
+namespace ignis {
+
+struct FlyerSceneConfig {
+  double thickness = 0;     // mm
+  double velocity = 0;      // mm/us
+  double pellet_length = 0; // mm
+  double dx = 0;            // initial spacing (mm)
+  double h_over_dx = 1.5;
+  bool pellet_zero_pressure = true;
+};
+
+struct MaterialsConfig {
+  materials::EnergyForm form = materials::EnergyForm::standard;
+  materials::LowDensityCorrection low_density = materials::LowDensityCorrection::power;
+  double mu_L = 0.85;
+};
+
+struct RunConfig {
+  FlyerSceneConfig scene;
+  MaterialsConfig materials;
+  sph::SphParams sph;
+  double static_alpha = 0.5;   // SAD: alpha = lambda
+  double cfl = 0.3;
+  double t_end = 0.4;          // us
+  double min_dt_ratio = 1e-4;
+  long max_steps = 0;
+  std::vector<double> gauge_depths;  // mm
+  double gauge_interval = 0;         // us
+  bool gauges_follow_material = true;
+  bool snapshots = true;
+  double snapshot_interval = 0;      // us
+  double progress_interval_s = 10;
+  int threads = 1;
+};
+
+// Cross-key checks the schema cannot make (a gauge beyond the pellet, say) throw DeckError.
+RunConfig make_config(const deck::Deck& d);
+
+}  // namespace ignis

@@ -1,0 +1,137 @@
+#include "src/deck/schema.hpp"
+
+#include <fmt/format.h>
+
+namespace ignis::deck {
+namespace {
+
+KeySpec num(std::string key, double fallback, double min, double max, std::string doc,
+            bool min_exclusive = false) {
+  return {std::move(key), Type::number, Value{fallback}, false, min, max, min_exclusive, {},
+          std::move(doc)};
+}
+KeySpec required_num(std::string key, double min, double max, std::string doc) {
+  return {std::move(key), Type::number, std::nullopt, true, min, max, true, {}, std::move(doc)};
+}
+KeySpec integer(std::string key, long fallback, double min, double max, std::string doc) {
+  return {std::move(key), Type::integer, Value{fallback}, false, min, max, false, {},
+          std::move(doc)};
+}
+KeySpec choice(std::string key, std::string fallback, std::vector<std::string> choices,
+               std::string doc) {
+  return {std::move(key), Type::string, Value{std::move(fallback)}, false, 0, 0, false,
+          std::move(choices), std::move(doc)};
+}
+KeySpec boolean(std::string key, bool fallback, std::string doc) {
+  return {std::move(key), Type::boolean, Value{fallback}, false, 0, 0, false, {}, std::move(doc)};
+}
+
+std::vector<KeySpec> make_schema() {
+  constexpr double inf = 1e300;
+  std::vector<KeySpec> s;
+  s.push_back(choice("scene.kind", "flyer_1d", {"flyer_1d"},
+                     "the scene: a flyer on a pellet, one-dimensional (plane, infinite width)"));
+  s.push_back(integer("threads", 1, 1, 1024, "OpenMP threads for the pair loops"));
+
+  s.push_back(choice("flyer.material", "kapton", {"kapton"}, "flyer material"));
+  s.push_back(required_num("flyer.thickness_um", 0, 1e5, "flyer thickness d (um)"));
+  s.push_back(required_num("flyer.velocity_km_s", 0, 20, "impact velocity v_f (km/s)"));
+  s.push_back(choice("pellet.material", "hns4", {"hns4"}, "pellet material (HNS-IV, rho0 = 1.6)"));
+  s.push_back(num("pellet.length_mm", 2.0, 0, 1e3, "pellet length along the flyer's path (mm)",
+                  true));
+  s.push_back(choice("pellet.initial_state", "zero_pressure", {"zero_pressure", "zero_energy"},
+                     "rest state of the pellet: e0 with P(rho0, e0) = 0, or e = 0 "
+                     "(P = -0.084 GPa with Table 2.1)"));
+
+  s.push_back(num("resolution.d_over_dx", 40, 1, 1e6,
+                  "flyer thickness over the initial particle spacing d/Delta", false));
+  s.push_back(num("resolution.h_over_dx", 1.5, 0.5, 4, "smoothing length over spacing"));
+
+  s.push_back(choice("eos.energy_form", "standard", {"standard", "literal"},
+                     "energy term: standard (omega rho e, gamma0 rho0 e) or the report's "
+                     "literal Eqs. 2.37/2.41 (omega mu rho e, gamma0 rho e)"));
+  s.push_back(choice("eos.low_density", "power", {"power", "exponential", "none"},
+                     "low-density correction of unreacted HNS-IV: A.16 (k = 1), A.25, or none"));
+  s.push_back(num("eos.mu_L", 0.85, 0.1, 1.0, "mu_L of the exponential correction (A.25)",
+                  true));
+
+  s.push_back(choice("dissipation.mode", "variable", {"static", "variable"},
+                     "artificial dissipation: static (SAD) or variable switches (VAD)"));
+  s.push_back(num("dissipation.alpha", 0.5, 0, 10, "static mode: alpha = lambda (beta = 2 alpha)"));
+  s.push_back(num("dissipation.amplitude", 5.0, 0, 1e3, "variable mode: source amplitude A = A_u"));
+  s.push_back(num("dissipation.alpha_min", 0.0, 0, 10, "variable mode: alpha_min"));
+  s.push_back(num("dissipation.alpha_max", 1.0, 0, 10, "variable mode: alpha_max", true));
+  s.push_back(num("dissipation.lambda_min", 0.0, 0, 10, "variable mode: lambda_min"));
+  s.push_back(num("dissipation.lambda_max", 2.0, 0, 10, "variable mode: lambda_max", true));
+  s.push_back(num("dissipation.decay_C", 0.1, 0, 10, "variable mode: C of Eq. 2.31", true));
+  s.push_back(num("dissipation.epsilon", 0.1, 0, 1, "epsilon of Eqs. 2.28 and 2.36", true));
+
+  s.push_back(num("sph.xsph_chi", 0.5, 0, 0.5, "XSPH chi of Eq. 2.23"));
+  s.push_back(num("sph.cfl", 0.3, 0, 1, "Courant number of the time step", true));
+  s.push_back(choice("sph.contact", "no_tension", {"no_tension", "bonded"},
+                     "flyer-pellet interface: transmits no tension, or is bonded"));
+
+  s.push_back(num("time.end_us", 0.4, 0, 1e3, "simulated time (us)", true));
+  s.push_back(num("time.min_dt_ratio", 1e-4, 0, 1,
+                  "a step below this fraction of the first step is a collapse and stops the run",
+                  true));
+  s.push_back(integer("time.max_steps", 100000000, 1, 1e12, "stop with an error after this many steps"));
+
+  KeySpec gauges{"gauges.positions_mm", Type::number_list,
+                 Value{std::vector<double>{0.02, 0.3, 0.5, 0.7, 0.9}}, false, 0, inf, false, {},
+                 "gauge depths into the pellet from the impact surface (mm)"};
+  s.push_back(gauges);
+  s.push_back(num("gauges.interval_ns", 0.5, 0, 1e6, "gauge sampling interval (ns)", true));
+  s.push_back(choice("gauges.frame", "material", {"material", "space"},
+                     "gauges follow the material (Lagrangian) or stay fixed in space"));
+
+  s.push_back(num("output.snapshot_interval_us", 0.05, 0, 1e3,
+                  "time between HDF5 snapshots (us); the last state is always written", true));
+  s.push_back(num("output.progress_interval_s", 10, 0, 1e6,
+                  "seconds between progress lines when output is not a terminal", true));
+  s.push_back(boolean("output.snapshots", true, "write HDF5 snapshots with an XDMF series"));
+  return s;
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& schema() {
+  static const std::vector<KeySpec> s = make_schema();
+  return s;
+}
+
+const KeySpec* find_key(const std::string& key) {
+  for (const auto& k : schema())
+    if (k.key == key) return &k;
+  return nullptr;
+}
+
+std::string type_name(Type t) {
+  switch (t) {
+    case Type::number: return "a number";
+    case Type::integer: return "an integer";
+    case Type::boolean: return "true or false";
+    case Type::string: return "a string";
+    case Type::number_list: return "a list of numbers";
+  }
+  return "?";
+}
+
+std::string expectation(const KeySpec& k) {
+  if (k.type == Type::string && !k.choices.empty()) {
+    std::string s = "one of ";
+    for (std::size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", " : "") + k.choices[i];
+    return s;
+  }
+  std::string s = type_name(k.type);
+  if (k.type == Type::number || k.type == Type::integer || k.type == Type::number_list) {
+    const bool has_min = k.min > -1e299, has_max = k.max < 1e299;
+    if (k.type == Type::number_list) s += ", each";
+    if (has_min) s += fmt::format(" {} {:g}", k.min_exclusive ? ">" : ">=", k.min);
+    if (has_min && has_max) s += " and";
+    if (has_max) s += fmt::format(" <= {:g}", k.max);
+  }
+  return s;
+}
+
+}  // namespace ignis::deck

@@ -1,0 +1,73 @@
+#include "src/diagnostics/gauges.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "particles/kernel.hpp"
+#include "particles/neighbours.hpp"
+
+namespace ignis::diagnostics {
+
+Gauges::Gauges(std::vector<double> depths_mm, double interval_us, bool follow_material,
+               int pellet_material)
+    : depth_(std::move(depths_mm)),
+      x_(depth_),
+      interval_(interval_us),
+      follow_(follow_material),
+      pellet_(pellet_material),
+      P_(depth_.size()) {}
+
+Gauges::Reading Gauges::read(const sph::ParticleSet<1>& p, double x) const {
+  using K = sph::Wendland<1>;
+  double h_max = 0;
+  for (double h : p.h) h_max = std::max(h_max, h);
+  const auto [lo, hi] = sph::range_near(p, x, 2.0 * h_max);
+  double w_sum = 0, P_sum = 0, v_sum = 0;
+  for (std::size_t b = lo; b < hi; ++b) {
+    if (p.material[b] != pellet_) continue;
+    const double w = p.m[b] / p.rho[b] * K::value(std::abs(x - p.x[b][0]), p.h[b]);
+    w_sum += w;
+    P_sum += w * p.P[b];
+    v_sum += w * p.v[b][0];
+  }
+  if (w_sum == 0.0) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+  return {P_sum / w_sum, v_sum / w_sum};
+}
+
+void Gauges::sample(const sph::ParticleSet<1>& p, double t) {
+  std::vector<Reading> now(x_.size());
+  for (std::size_t g = 0; g < x_.size(); ++g) now[g] = read(p, x_[g]);
+  if (t_prev_ < 0) {  // the initial state
+    prev_ = now;
+    t_prev_ = t;
+  }
+  while (next_ <= t + 1e-12 * std::max(1.0, t)) {
+    const double span = t - t_prev_;
+    const double w = span > 0 ? (next_ - t_prev_) / span : 1.0;
+    t_.push_back(next_);
+    for (std::size_t g = 0; g < x_.size(); ++g)
+      P_[g].push_back((1 - w) * prev_[g].P + w * now[g].P);
+    next_ = static_cast<double>(t_.size()) * interval_;
+  }
+  if (follow_)
+    for (std::size_t g = 0; g < x_.size(); ++g)
+      x_[g] += 0.5 * (t - t_prev_) * (prev_[g].v + now[g].v);
+  prev_ = std::move(now);
+  t_prev_ = t;
+}
+
+std::string Gauges::csv() const {
+  std::string out = "t_us";
+  for (double d : depth_) out += fmt::format(",P_{:g}mm", d);
+  out += "\n";
+  for (std::size_t k = 0; k < t_.size(); ++k) {
+    out += fmt::format("{:.9g}", t_[k]);
+    for (const auto& col : P_) out += fmt::format(",{:.9g}", col[k]);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace ignis::diagnostics

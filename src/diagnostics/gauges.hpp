@@ -1,0 +1,43 @@
+// Virtual pressure gauges in the pellet, sampled at fixed times.
+//
+// A gauge follows the material by default (it is advected with the interpolated velocity
+// from its initial depth), as an embedded manganin or PVDF gauge does; `space` keeps it at
+// a fixed position. Values are Shepard interpolants (Eq. 2.5) over pellet particles only,
+// and each sample time is linearly interpolated between the two steps around it.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "particles/particle_set.hpp"
+
+namespace ignis::diagnostics {
+
+class Gauges {
+ public:
+  Gauges(std::vector<double> depths_mm, double interval_us, bool follow_material,
+         int pellet_material);
+
+  // Called once at the initial state and after every step.
+  void sample(const sph::ParticleSet<1>& p, double t);
+
+  const std::vector<double>& times() const { return t_; }
+  const std::vector<std::vector<double>>& pressures() const { return P_; }
+  std::string csv() const;  // header t_us,P_<depth>mm,...
+
+ private:
+  struct Reading {
+    double P, v;
+  };
+  Reading read(const sph::ParticleSet<1>& p, double x) const;
+
+  std::vector<double> depth_, x_;  // initial depth, current position (mm)
+  double interval_;
+  bool follow_;
+  int pellet_;
+  double t_prev_ = -1, next_ = 0;
+  std::vector<Reading> prev_;
+  std::vector<double> t_;
+  std::vector<std::vector<double>> P_;
+};
+
+}  // namespace ignis::diagnostics

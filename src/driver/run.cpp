@@ -1,0 +1,222 @@
+#include "src/driver/run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "particles/time_step.hpp"
+#include "src/deck/config.hpp"
+#include "src/diagnostics/gauges.hpp"
+#include "src/driver/progress.hpp"
+#include "src/io/json.hpp"
+#include "src/io/run_directory.hpp"
+#include "src/io/snapshot.hpp"
+#include "src/scene/flyer_scene.hpp"
+
+namespace ignis {
+namespace {
+
+using Particles = sph::ParticleSet<1>;
+
+struct Totals {
+  double mass = 0, momentum = 0, energy = 0, kinetic = 0;
+};
+
+Totals totals(const Particles& p) {
+  Totals t;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const double ke = 0.5 * p.m[a] * p.v[a].squaredNorm();
+    t.mass += p.m[a];
+    t.momentum += p.m[a] * p.v[a][0];
+    t.kinetic += ke;
+    t.energy += ke + p.m[a] * p.e[a];
+  }
+  return t;
+}
+
+io::SnapshotData snapshot_of(const Particles& p, double t) {
+  io::SnapshotData s;
+  s.time = t;
+  s.n = p.n_real;
+  s.position.assign(3 * s.n, 0.0);
+  s.velocity.assign(3 * s.n, 0.0);
+  for (std::size_t a = 0; a < s.n; ++a) {
+    s.position[3 * a] = p.x[a][0];
+    s.velocity[3 * a] = p.v[a][0];
+  }
+  auto real = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin(), v.begin() + static_cast<long>(s.n));
+  };
+  s.scalars = {{"density", real(p.rho)},     {"pressure", real(p.P)},
+               {"energy", real(p.e)},        {"sound_speed", real(p.c)},
+               {"alpha", real(p.alpha)},     {"lambda", real(p.lambda)},
+               {"smoothing_length", real(p.h)}, {"mass", real(p.m)}};
+  s.material.assign(p.material.begin(), p.material.begin() + static_cast<long>(s.n));
+  return s;
+}
+
+void init_dissipation(Particles& p, const RunConfig& c) {
+  const auto& d = c.sph.dissipation;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    p.alpha[a] = d.variable ? d.alpha_min : c.static_alpha;
+    p.lambda[a] = d.variable ? d.lambda_min : c.static_alpha;
+  }
+}
+
+std::string particle_state(const Particles& p, std::size_t a) {
+  return fmt::format("particle {} (material {}): x = {:.6g} mm, v = {:.6g} mm/us, rho = {:.6g} "
+                     "g/cm3, e = {:.6g} kJ/g, P = {:.6g} GPa, h = {:.4g} mm",
+                     a, p.material[a], p.x[a][0], p.v[a][0], p.rho[a], p.e[a], p.P[a], p.h[a]);
+}
+
+io::Json deck_echo(const deck::Deck& d) {
+  io::Json j(io::Json::Object{});
+  for (const auto& [key, v] : d.values())
+    std::visit([&](const auto& x) { j.set(key, io::Json(x), true); }, v);
+  return j;
+}
+
+double relative(double now, double then, double scale) {
+  return scale > 0 ? std::abs(now - then) / scale : 0.0;
+}
+
+}  // namespace
+
+RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  const RunConfig cfg = make_config(deck);
+  FlyerScene scene = make_flyer_scene(cfg);
+  Particles& p = scene.particles;
+  init_dissipation(p, cfg);
+
+  io::RunDirectory dir(out_dir);
+  dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
+  dir.log(fmt::format("flyer {} particles, pellet {} particles, dx = {:.4g} um, h = {:.4g} um, "
+                      "pellet e0 = {:.6g} kJ/g",
+                      scene.n_flyer, scene.n_pellet, cfg.scene.dx * 1e3,
+                      cfg.scene.dx * cfg.scene.h_over_dx * 1e3, scene.pellet_e0));
+  std::optional<io::SnapshotSeries> snaps;
+  if (cfg.snapshots) snaps.emplace(dir.file("snapshots"));
+  diagnostics::Gauges gauges(cfg.gauge_depths, cfg.gauge_interval, cfg.gauges_follow_material,
+                             kHns);
+  Progress progress(cfg.t_end, cfg.progress_interval_s, out ? out : stderr,
+                    [&dir](const std::string& l) { dir.log(l); });
+
+  sph::StepWorkspace<1> work;
+  auto derive = [&scene](Particles& q) { scene.materials.derive(q); };
+  const Totals start = totals(p);
+  RunOutcome outcome;
+  double t = 0, dt = 0, dt_first = 0, next_snapshot = 0;
+  double particle_time = 0;
+  auto write_snapshot = [&] {
+    if (snaps) snaps->write(snapshot_of(p, t));
+  };
+
+  try {
+    sph::sort_along_x(p);
+    sph::evaluate(p, work, cfg.sph, derive);
+    gauges.sample(p, 0.0);
+    while (t < cfg.t_end * (1 - 1e-12)) {
+      if (t >= next_snapshot - 1e-12) {
+        write_snapshot();
+        next_snapshot += cfg.snapshot_interval;
+      }
+      dt = sph::stable_dt(p, work.rates, cfg.cfl);
+      if (outcome.steps == 0) dt_first = dt;
+      if (!(dt >= cfg.min_dt_ratio * dt_first))
+        throw std::runtime_error(fmt::format(
+            "time step collapse: dt = {:.3e} us < {:g} x the first step ({:.3e} us) at t = "
+            "{:.6g} us",
+            dt, cfg.min_dt_ratio, dt_first, t));
+      if (outcome.steps >= cfg.max_steps)
+        throw std::runtime_error(fmt::format("time.max_steps = {} reached at t = {:.6g} us",
+                                             cfg.max_steps, t));
+      dt = std::min(dt, cfg.t_end - t);
+      sph::advance(p, work, cfg.sph, dt, derive);
+      t += dt;
+      ++outcome.steps;
+      particle_time += dt * static_cast<double>(p.n_real);
+      gauges.sample(p, t);
+      if (out) progress.update(t, outcome.steps, dt, p.n_real, wall());
+    }
+  } catch (const UnphysicalState& e) {
+    outcome.exit_code = 2;
+    outcome.exit = fmt::format("{} at step {}, t = {:.6g} us: {}", e.what(), outcome.steps, t,
+                               particle_state(p, e.particle));
+  } catch (const std::runtime_error& e) {
+    outcome.exit_code = 2;
+    outcome.exit = fmt::format("{} (step {})", e.what(), outcome.steps);
+  }
+  write_snapshot();
+  outcome.wall_s = wall();
+  if (out) progress.finish(t, outcome.steps, dt, p.n_real, outcome.wall_s);
+  if (outcome.exit_code != 0) dir.log("FAILED: " + outcome.exit);
+
+  const Totals end = totals(p);
+  io::Json s(io::Json::Object{});
+  s.set("deck", deck_echo(deck));
+  s.set("wall_s", outcome.wall_s);
+  s.set("steps", outcome.steps);
+  s.set("t_end_us", t);
+  io::Json parts(io::Json::Object{});
+  parts.set("initial", p.n_real);
+  parts.set("final", p.n_real);
+  parts.set("max", p.n_real);
+  parts.set("time_mean", t > 0 ? particle_time / t : static_cast<double>(p.n_real));
+  s.set("particles", std::move(parts));
+  s.set("particle_steps_per_s",
+        outcome.wall_s > 0 ? static_cast<double>(outcome.steps) * p.n_real / outcome.wall_s : 0.0);
+  // An inert pellet has no reaction: the reaction figures are null, not zero.
+  s.set("max_F", nullptr);
+  s.set("detonated", nullptr);
+  s.set("L_run_mm", nullptr);
+  s.set("t_det_us", nullptr);
+  s.set("f_d", nullptr);
+  io::Json drift(io::Json::Object{});
+  drift.set("mass", relative(end.mass, start.mass, start.mass));
+  drift.set("momentum", relative(end.momentum, start.momentum, std::abs(start.momentum)));
+  // Relative to the kinetic energy brought in: the pellet's rest energy is not a scale.
+  drift.set("energy", relative(end.energy, start.energy, start.kinetic));
+  s.set("drift", std::move(drift));
+  s.set("exit", outcome.exit);
+  dir.write("summary.json", s.dump());
+  dir.write("gauges.csv", gauges.csv());
+  dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}", outcome.steps, outcome.wall_s,
+                      outcome.exit));
+  return outcome;
+}
+
+std::string describe_run(const deck::Deck& deck) {
+  const RunConfig cfg = make_config(deck);
+  FlyerScene scene = make_flyer_scene(cfg);
+  Particles& p = scene.particles;
+  init_dissipation(p, cfg);
+  sph::StepWorkspace<1> work;
+  sph::evaluate(p, work, cfg.sph, [&scene](Particles& q) { scene.materials.derive(q); });
+  const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
+  // Behind the shock the sound speed roughly doubles: a first-order estimate of the steps.
+  const double steps = 2.0 * cfg.t_end / dt;
+  const double bytes_per_particle = 8.0 * (2 + 2 + 8) + 4 + 8.0 * (2 + 2 + 4) + 8.0 * 7;
+  return fmt::format(
+      "deck            {}\n"
+      "scene           {}\n"
+      "particles       {} (flyer {}, pellet {})\n"
+      "spacing         {:.4g} um (d/dx = {:g}), h = {:.4g} um\n"
+      "pellet e0       {:.6g} kJ/g ({})\n"
+      "first step      {:.4e} us\n"
+      "steps (est.)    {:.0f} to t = {:g} us\n"
+      "particle-steps  {:.3e}\n"
+      "memory (est.)   {:.1f} MB\n",
+      deck.source(), deck.string("scene.kind"), p.n_real, scene.n_flyer, scene.n_pellet,
+      cfg.scene.dx * 1e3, deck.number("resolution.d_over_dx"),
+      cfg.scene.dx * cfg.scene.h_over_dx * 1e3, scene.pellet_e0,
+      deck.string("pellet.initial_state"), dt, steps, cfg.t_end, steps * p.n_real,
+      (bytes_per_particle * p.n_real + 8.0 * 2 * work.pairs.size()) / 1e6);
+}
+
+}  // namespace ignis

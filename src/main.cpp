@@ -1,0 +1,129 @@
+// ignis: the command line of DESIGN.md.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+
+#include "src/deck/deck.hpp"
+#include "src/diagnostics/compare.hpp"
+#include "src/driver/run.hpp"
+#include "src/io/json.hpp"
+
+namespace {
+
+std::string default_out_dir(const std::string& deck_path) {
+  return "runs/" + std::filesystem::path(deck_path).stem().string();
+}
+
+int compare_command(const std::vector<std::string>& dirs, double P_trig, double t_end,
+                    const std::string& json_path) {
+  using namespace ignis::diagnostics;
+  const std::string ref_dir = dirs.back();
+  const GaugeTable ref = read_gauges_csv(ref_dir + "/gauges.csv");
+  const CompareOptions opt{P_trig, t_end};
+  std::vector<RunError> errors;
+  ignis::io::Json out(ignis::io::Json::Object{});
+  out.set("reference", ref_dir);
+  out.set("P_trig_GPa", P_trig);
+  out.set("t_end_us", t_end);
+  ignis::io::Json::Array runs;
+  for (std::size_t r = 0; r + 1 < dirs.size(); ++r) {
+    const RunError e = compare_runs(read_gauges_csv(dirs[r] + "/gauges.csv"), ref, opt);
+    fmt::print("{}\n  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10}\n", dirs[r], "gauge_mm", "e_a",
+               "e_M", "dt_ns", "t_s_us", "P_max");
+    ignis::io::Json run(ignis::io::Json::Object{});
+    run.set("run", dirs[r]);
+    ignis::io::Json::Array gauges;
+    for (const auto& g : e.gauges) {
+      fmt::print("  {:>8} {:>10.4f} {:>10.4f} {:>10.3f} {:>10.5f} {:>10.4f}\n", g.name, g.e_a,
+                 g.e_M, g.dt * 1e3, g.t_test, g.P_max_test);
+      ignis::io::Json gj(ignis::io::Json::Object{});
+      gj.set("gauge_mm", g.name);
+      gj.set("e_a", g.e_a);
+      gj.set("e_M", g.e_M);
+      gj.set("dt_us", g.dt);
+      gj.set("t_s_us", g.t_test);
+      gj.set("t_s_ref_us", g.t_ref);
+      gauges.push_back(std::move(gj));
+    }
+    fmt::print("  E_a = {:.5f}  E_M = {:.5f}  Delta_T = {:.4f} ns\n", e.E_a, e.E_M,
+               e.Delta_T * 1e3);
+    run.set("gauges", ignis::io::Json(std::move(gauges)));
+    run.set("E_a", e.E_a);
+    run.set("E_M", e.E_M);
+    run.set("Delta_T_us", e.Delta_T);
+    runs.push_back(std::move(run));
+    errors.push_back(e);
+  }
+  if (errors.size() > 1) {
+    const std::vector<double> eS = combined_error(errors);
+    fmt::print("e_S over the set (Eqs. 3.8-3.11):\n");
+    for (std::size_t r = 0; r < eS.size(); ++r) {
+      fmt::print("  {:<40} {:.4f}\n", dirs[r], eS[r]);
+      runs[r].set("e_S", eS[r]);
+    }
+  }
+  out.set("runs", ignis::io::Json(std::move(runs)));
+  if (!json_path.empty()) {
+    std::FILE* f = std::fopen(json_path.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + json_path);
+    std::fputs(out.dump().c_str(), f);
+    std::fclose(f);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ignis: SPH simulation of thin-flyer shock initiation of explosives"};
+  app.require_subcommand(1);
+
+  std::string deck_path, out_dir;
+  std::vector<std::string> sets;
+  auto* run = app.add_subcommand("run", "run one simulation");
+  run->add_option("deck", deck_path, "the TOML deck")->required();
+  run->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+  run->add_option("--out", out_dir, "run directory (default runs/<deck name>)");
+
+  auto* info = app.add_subcommand("info", "validate a deck; print particles, h, dt, steps, memory");
+  info->add_option("deck", deck_path, "the TOML deck")->required();
+  info->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+
+  std::vector<std::string> dirs;
+  double P_trig = 1.0, t_end = 0.4;
+  std::string json_path;
+  auto* compare = app.add_subcommand(
+      "compare", "gauge error indicators (Eqs. 3.1-3.11) of runs against a reference run");
+  compare->add_option("dirs", dirs, "RUN_DIR [RUN_DIR...] REF_DIR (the last is the reference)")
+      ->required()
+      ->expected(2, -1);
+  compare->add_option("--p-trig", P_trig, "arrival threshold P_trig (GPa)")->capture_default_str();
+  compare->add_option("--t-end", t_end, "end of the e_a window (us)")->capture_default_str();
+  compare->add_option("--json", json_path, "also write the figures as JSON to this file");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) {
+      const auto deck = ignis::deck::Deck::load(deck_path, sets);
+      const std::string dir = out_dir.empty() ? default_out_dir(deck_path) : out_dir;
+      const auto outcome = ignis::run_simulation(deck, dir, stderr);
+      fmt::print("{}: {} steps in {:.2f} s, exit: {}\n", dir, outcome.steps, outcome.wall_s,
+                 outcome.exit);
+      return outcome.exit_code;
+    }
+    if (*info) {
+      fmt::print("{}", ignis::describe_run(ignis::deck::Deck::load(deck_path, sets)));
+      return 0;
+    }
+    if (*compare) return compare_command(dirs, P_trig, t_end, json_path);
+  } catch (const ignis::deck::DeckError& e) {
+    fmt::print(stderr, "ignis: {}\n", e.what());
+    return 64;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ignis: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

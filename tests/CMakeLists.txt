@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+function(ignis_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+ignis_test(kernel_test ignis_particles)
+ignis_test(materials_test ignis_materials)
+ignis_test(compare_test ignis_core)
+ignis_test(deck_test ignis_core)
+ignis_test(shock_test ignis_core)
+ignis_test(run_test ignis_core)
+ignis_test(dependencies_test ignis_grid ignis_coupling)
+target_compile_definitions(deck_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
+                           IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(run_test PRIVATE IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(deck_test ignis)

@@ -1,0 +1,128 @@
+// Bad decks stop with a message naming the key and the expectation, and `ignis` exits
+// non-zero on them.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "src/deck/config.hpp"
+#include "src/deck/deck.hpp"
+
+using ignis::deck::Deck;
+using ignis::deck::DeckError;
+
+namespace {
+
+const char* kGood = R"(
+[flyer]
+thickness_um = 50
+velocity_km_s = 2.2
+[resolution]
+d_over_dx = 10
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    Deck::parse(text, "deck.toml", sets);
+  } catch (const DeckError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_contains(const std::string& s, const std::string& part) {
+  EXPECT_NE(s.find(part), std::string::npos) << "message: " << s << "\nexpected: " << part;
+}
+
+}  // namespace
+
+TEST(Deck, GoodDeckFillsDefaults) {
+  const Deck d = Deck::parse(kGood, "deck.toml");
+  EXPECT_DOUBLE_EQ(d.number("flyer.thickness_um"), 50.0);
+  EXPECT_EQ(d.string("dissipation.mode"), "variable");
+  EXPECT_DOUBLE_EQ(d.number("resolution.h_over_dx"), 1.5);
+  EXPECT_EQ(d.numbers("gauges.positions_mm").size(), 5u);
+  const auto c = ignis::make_config(d);
+  EXPECT_DOUBLE_EQ(c.scene.thickness, 0.05);      // um -> mm
+  EXPECT_DOUBLE_EQ(c.scene.dx, 0.005);
+  EXPECT_DOUBLE_EQ(c.gauge_interval, 0.5e-3);     // ns -> us
+}
+
+TEST(Deck, OverridesApplyWithTomlOrBareValues) {
+  const Deck d = Deck::parse(kGood, "deck.toml",
+                             {"flyer.velocity_km_s=3.1", "dissipation.mode=static",
+                              "gauges.positions_mm=[0.1, 0.2]"});
+  EXPECT_DOUBLE_EQ(d.number("flyer.velocity_km_s"), 3.1);
+  EXPECT_EQ(d.string("dissipation.mode"), "static");
+  EXPECT_EQ(d.numbers("gauges.positions_mm"), (std::vector<double>{0.1, 0.2}));
+}
+
+TEST(Deck, UnknownKeyIsNamed) {
+  const auto m = error_of(std::string(kGood) + "[flyer.extra]\nspin = 3\n");
+  expect_contains(m, "deck.toml");
+  expect_contains(m, "'flyer.extra.spin'");
+  expect_contains(m, "unknown key");
+}
+
+TEST(Deck, WrongTypeNamesKeyAndExpectation) {
+  const auto m = error_of(R"([flyer]
+thickness_um = "thick"
+velocity_km_s = 2.2
+)");
+  expect_contains(m, "'flyer.thickness_um'");
+  expect_contains(m, "expected a number > 0");
+  expect_contains(m, "\"thick\"");
+}
+
+TEST(Deck, NegativeThicknessIsRejected) {
+  const auto m = error_of(kGood, {"flyer.thickness_um=-5"});
+  expect_contains(m, "'flyer.thickness_um'");
+  expect_contains(m, "> 0");
+  expect_contains(m, "-5");
+}
+
+TEST(Deck, MissingRequiredKeyIsNamed) {
+  const auto m = error_of("[flyer]\nthickness_um = 50\n");
+  expect_contains(m, "'flyer.velocity_km_s'");
+  expect_contains(m, "missing");
+}
+
+TEST(Deck, BadChoiceListsTheChoices) {
+  const auto m = error_of(kGood, {"dissipation.mode=sometimes"});
+  expect_contains(m, "'dissipation.mode'");
+  expect_contains(m, "one of static, variable");
+}
+
+TEST(Deck, GaugeBeyondThePelletIsRejected) {
+  try {
+    ignis::make_config(Deck::parse(kGood, "deck.toml", {"gauges.positions_mm=[0.5, 3.0]"}));
+    FAIL() << "no error";
+  } catch (const DeckError& e) {
+    expect_contains(e.what(), "'gauges.positions_mm'");
+    expect_contains(e.what(), "pellet.length_mm");
+  }
+}
+
+TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {
+  const auto dir = std::filesystem::temp_directory_path() / "ignis_deck_test";
+  std::filesystem::create_directories(dir);
+  const auto deck = dir / "bad.toml";
+  std::ofstream(deck) << "[flyer]\nthickness_um = -1\nvelocity_km_s = 2\n";
+  const std::string cmd = std::string(IGNIS_BINARY) + " info " + deck.string() + " 2> " +
+                          (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  EXPECT_NE(status, 0);
+  std::ifstream err(dir / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(err)), {});
+  expect_contains(text, "'flyer.thickness_um'");
+}
+
+TEST(Deck, ExampleDecksAreValid) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(std::string(IGNIS_SOURCE_DIR) + "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(ignis::make_config(Deck::load(entry.path().string()))) << entry.path();
+  }
+}

@@ -1,0 +1,177 @@
+// Whole runs: conservation, the run directory, loud failures, and the flyer-pellet contact.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+
+#include "tests/test_support.hpp"
+
+using namespace ignis;
+namespace fs = std::filesystem;
+
+namespace {
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([-+0-9.eE]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) throw std::runtime_error("no " + key + " in summary");
+  return std::stod(m[1]);
+}
+
+// The flyer's (material 0) front, the pellet's front and the flyer's momentum in a snapshot.
+struct Contact {
+  double flyer_front, pellet_front, flyer_momentum;
+};
+
+Contact read_contact(const std::string& file) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  auto read = [&](const char* name, hid_t type, void* out) {
+    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
+    H5Dclose(d);
+  };
+  const hid_t d = H5Dopen2(f, "mass", H5P_DEFAULT);
+  const hid_t s = H5Dget_space(d);
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(s, &n, nullptr);
+  H5Sclose(s);
+  H5Dclose(d);
+  std::vector<double> pos(3 * n), vel(3 * n), mass(n);
+  std::vector<int> mat(n);
+  read("position", H5T_NATIVE_DOUBLE, pos.data());
+  read("velocity", H5T_NATIVE_DOUBLE, vel.data());
+  read("mass", H5T_NATIVE_DOUBLE, mass.data());
+  read("material", H5T_NATIVE_INT, mat.data());
+  H5Fclose(f);
+  Contact c{-1e300, 1e300, 0};
+  for (hsize_t a = 0; a < n; ++a) {
+    if (mat[a] == 0) {
+      c.flyer_front = std::max(c.flyer_front, pos[3 * a]);
+      c.flyer_momentum += mass[a] * vel[3 * a];
+    } else {
+      c.pellet_front = std::min(c.pellet_front, pos[3 * a]);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(Run, ConservesMassMomentumAndEnergy) {
+  const std::string dir = test::fresh_dir("conservation");
+  const auto out = test::run_deck(test::kInertDeck,
+                                     {"resolution.d_over_dx=20", "time.end_us=0.1"}, dir);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const std::string s = test::read_file(dir + "/summary.json");
+  // Mass is carried by fixed particle masses: exact. The pair terms are antisymmetric and
+  // the energy update is compatible (particles/time_step.hpp), so momentum and energy
+  // change only by round-off: ~1e-16 per step over ~1e3 steps, relative to the impact's
+  // momentum and kinetic energy. 1e-11 leaves a margin of 100 over what is measured.
+  EXPECT_EQ(json_number(s, "mass"), 0.0);
+  EXPECT_LT(json_number(s, "momentum"), 1e-11);
+  EXPECT_LT(json_number(s, "energy"), 1e-11);
+}
+
+TEST(Run, WritesTheRunDirectory) {
+  const std::string dir = test::fresh_dir("run_directory");
+  const auto out = test::run_deck(test::kInertDeck,
+                                     {"resolution.d_over_dx=10", "time.end_us=0.1",
+                                      "gauges.positions_mm=[0.02, 0.05]"},
+                                     dir);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  for (const char* f : {"summary.json", "gauges.csv", "log.txt", "snapshots/series.xmf",
+                        "snapshots/0000.h5", "snapshots/0002.h5"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  const std::string csv = test::read_file(dir + "/gauges.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_us,P_0.02mm,P_0.05mm");
+  const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
+  // 0.1 us sampled every 0.5 ns: 201 rows including t = 0.
+  EXPECT_EQ(table.t.size(), 201u);
+  const std::string s = test::read_file(dir + "/summary.json");
+  EXPECT_NE(s.find("\"exit\": \"ok\""), std::string::npos);
+  EXPECT_NE(s.find("\"thickness_um\": 50"), std::string::npos);  // the deck, echoed
+  EXPECT_NE(s.find("\"mode\": \"variable\""), std::string::npos);  // with defaults filled
+}
+
+TEST(Run, ImaginarySoundSpeedStopsLoudlyAndKeepsTheLastSnapshot) {
+  // Without the low-density correction, the pellet particles next to a 12.5 um flyer at
+  // 3.3 km/s expand to mu ~ 0.6 within 0.011 us, where unreacted JWL has c^2 < 0
+  // (Appendix A.1): the run must stop there and say so.
+  const std::string dir = test::fresh_dir("failure");
+  const auto out = test::run_deck(
+      test::kInertDeck,
+      {"flyer.thickness_um=12.5", "flyer.velocity_km_s=3.3", "eos.low_density=none",
+       "pellet.length_mm=0.1", "gauges.positions_mm=[0.02]", "time.end_us=0.05"},
+      dir);
+  EXPECT_NE(out.exit_code, 0);
+  EXPECT_NE(out.exit.find("imaginary sound speed"), std::string::npos) << out.exit;
+  EXPECT_NE(out.exit.find("particle"), std::string::npos) << out.exit;
+  EXPECT_NE(out.exit.find("rho ="), std::string::npos) << out.exit;
+  EXPECT_NE(out.exit.find("at step"), std::string::npos) << out.exit;
+  const std::string s = test::read_file(dir + "/summary.json");
+  EXPECT_NE(s.find("imaginary sound speed"), std::string::npos);
+  // The initial snapshot and the failing state's snapshot, both in the series.
+  EXPECT_TRUE(fs::exists(dir + "/snapshots/0001.h5"));
+  EXPECT_NE(test::read_file(dir + "/snapshots/series.xmf").find("0001.h5"), std::string::npos);
+  EXPECT_NE(test::read_file(dir + "/log.txt").find("FAILED"), std::string::npos);
+}
+
+TEST(Run, TimeStepCollapseStopsTheRun) {
+  // Behind the shock the sound speed rises, so the step falls below 0.99 of the first.
+  const std::string dir = test::fresh_dir("collapse");
+  const auto out = test::run_deck(test::kInertDeck,
+                                     {"resolution.d_over_dx=10", "time.min_dt_ratio=0.99"}, dir);
+  EXPECT_NE(out.exit_code, 0);
+  EXPECT_NE(out.exit.find("time step collapse"), std::string::npos) << out.exit;
+  EXPECT_TRUE(fs::exists(dir + "/snapshots/0001.h5"));
+}
+
+TEST(Run, InterfaceOpensUnderTensionUnlessBonded) {
+  // Kapton's shock impedance (1.414 x 4.33) is below HNS-IV's (1.6 x 4.06): the flyer
+  // rebounds. A contact that carries no tension lets it go: the gap grows past the kernel's
+  // reach 2h = 3 dx and the flyer's momentum is then constant. Bonded, the pellet holds it.
+  const double dx = 0.05 / 20;
+  auto contact_at = [&](const std::string& mode, const char* snap) {
+    const std::string dir = test::fresh_dir("contact_" + mode);
+    const auto out = test::run_deck(test::kInertDeck,
+                                       {"resolution.d_over_dx=20", "time.end_us=0.3",
+                                        "sph.contact=" + mode, "gauges.positions_mm=[0.02]"},
+                                       dir);
+    EXPECT_EQ(out.exit_code, 0) << out.exit;
+    return read_contact(dir + "/snapshots/" + snap);
+  };
+  const Contact free_mid = contact_at("no_tension", "0004.h5");  // t = 0.2 us
+  const Contact free_end = contact_at("no_tension", "0006.h5");  // t = 0.3 us
+  EXPECT_GT(free_mid.pellet_front - free_mid.flyer_front, 3.0 * dx);
+  EXPECT_GT(free_end.pellet_front - free_end.flyer_front,
+            free_mid.pellet_front - free_mid.flyer_front);
+  EXPECT_LT(free_end.flyer_momentum, 0.0);  // it rebounded
+  // Free flight: only the flyer's own ringing, whose net force is zero, acts on it.
+  EXPECT_NEAR(free_end.flyer_momentum, free_mid.flyer_momentum,
+              1e-6 * std::abs(free_mid.flyer_momentum));
+  const Contact bonded = contact_at("bonded", "0006.h5");
+  EXPECT_LT(bonded.pellet_front - bonded.flyer_front, 1.5 * dx);
+}
+
+TEST(Run, GaugeFramesAgreeOnArrivalAheadOfAnyMotion) {
+  // Material ahead of the shock is at rest, so a gauge that follows it and one fixed in
+  // space at the same depth see the shock's foot arrive at the same time. At 0.5 GPa the
+  // material has moved by about u dt ~ 0.08 mm/us x 1 ns < 0.1 um: 0.02 ns of shock travel;
+  // the bound is 0.05 ns. (At 3 GPa they already differ by 0.1 ns.)
+  auto arrival = [](const std::string& frame) {
+    const std::string dir = test::fresh_dir("frame_" + frame);
+    const auto out = test::run_deck(test::kInertDeck,
+                                       {"resolution.d_over_dx=20", "time.end_us=0.06",
+                                        "gauges.frame=" + frame, "gauges.positions_mm=[0.1]",
+                                        "output.snapshots=false"},
+                                       dir);
+    EXPECT_EQ(out.exit_code, 0) << out.exit;
+    const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
+    return diagnostics::arrival_time(table.t, table.P[0], 0.5);
+  };
+  const double moving = arrival("material"), fixed = arrival("space");
+  EXPECT_GT(moving, 0.02);
+  EXPECT_NEAR(moving, fixed, 5e-5);
+}

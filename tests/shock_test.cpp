@@ -1,0 +1,78 @@
+// The inert 1D impact against the shock states of the two Hugoniots (independent of SPH).
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "src/materials/eos.hpp"
+#include "src/materials/hugoniot.hpp"
+#include "tests/test_support.hpp"
+
+using namespace ignis;
+
+namespace {
+
+// Impedance match of standard-form Kapton at 2.2 km/s onto HNS-IV at rest at P = 0.
+materials::ImpactState expected_impact() {
+  const auto kapton = materials::kapton(materials::EnergyForm::standard);
+  const auto hns = materials::hns4(materials::EnergyForm::standard,
+                                   materials::LowDensityCorrection::power);
+  const double e0 = materials::energy_at_pressure(hns.unreacted, 1.6, 0.0);
+  auto P_k = [&](double rho, double e) { return materials::state(kapton, rho, e).P; };
+  auto P_h = [&](double rho, double e) { return materials::mixture_pressure(hns, rho, e, 0.0); };
+  return materials::impedance_match(P_k, kapton.rho0, 0.0, P_h, 1.6, e0, 2.2);
+}
+
+class InertImpact : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = test::fresh_dir("shock_test");
+    const auto outcome = test::run_deck(
+        test::kInertDeck,
+        {"resolution.d_over_dx=40", "time.end_us=0.045", "gauges.interval_ns=0.1",
+         "gauges.positions_mm=[0.02, 0.1]", "output.snapshots=false"},
+        dir_);
+    ASSERT_EQ(outcome.exit_code, 0) << outcome.exit;
+    table_ = diagnostics::read_gauges_csv(dir_ + "/gauges.csv");
+  }
+  static std::string dir_;
+  static diagnostics::GaugeTable table_;
+};
+std::string InertImpact::dir_;
+diagnostics::GaugeTable InertImpact::table_;
+
+}  // namespace
+
+TEST_F(InertImpact, PlateauPressureMatchesImpedanceMatch) {
+  const auto match = expected_impact();
+  ASSERT_NEAR(match.target.P, match.flyer.P, 1e-9);
+  // The plateau at the 0.02 mm gauge lasts from the shock's arrival (~5 ns) until the
+  // release from the flyer's free rear surface arrives (~20 ns). Averaged from 4 ns after
+  // arrival (past the shock's rise, ~3h/Us) to 18 ns. The 2 % bound is the issue's; the
+  // post-shock ringing left by VAD at d/dx = 40 is about +-1 %, and its mean much less.
+  const auto& t = table_.t;
+  const auto& P = table_.P[0];
+  const double arrival = diagnostics::arrival_time(t, P, 0.5 * match.target.P);
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] > arrival + 0.004 && t[k] < 0.018) sum += P[k], ++n;
+  ASSERT_GT(n, 20);
+  EXPECT_NEAR(sum / n, match.target.P, 0.02 * match.target.P)
+      << "impedance match: P = " << match.target.P << " GPa";
+}
+
+TEST_F(InertImpact, ShockSpeedMatchesTheHugoniot) {
+  const auto match = expected_impact();
+  // The gauges follow the material, so the time between the shock's arrivals at initial
+  // depths 0.02 and 0.1 mm is their distance over Us, the speed relative to the material
+  // ahead. Arrival is timed at half the plateau pressure, the same point on a steady
+  // profile at both gauges; the release from the flyer's rear catches the front only
+  // beyond 0.15 mm (measured), so the front is steady in between.
+  const double Ptr = 0.5 * match.target.P;
+  const double t1 = diagnostics::arrival_time(table_.t, table_.P[0], Ptr);
+  const double t2 = diagnostics::arrival_time(table_.t, table_.P[1], Ptr);
+  ASSERT_GT(t1, 0);
+  ASSERT_GT(t2, t1);
+  EXPECT_NEAR(0.08 / (t2 - t1), match.target.Us, 0.02 * match.target.Us)
+      << "Hugoniot Us = " << match.target.Us << " mm/us";
+}
