@@ -34,6 +34,19 @@ struct Wendland {
     const double t = 2.0 - v;
     return -10.0 * C * t * t * t / (h_pow_D(h) * h * h);
   }
+
+  // W and (dW/dr)/r of one pair, sharing the powers of 2 - v (the pair loop needs both).
+  struct ValueAndGradient {
+    double W, F;
+  };
+  static ValueAndGradient value_and_gradient(double r, double h) {
+    const double inv_h = 1.0 / h;
+    const double v = r * inv_h;
+    if (v >= 2.0) return {0.0, 0.0};
+    const double t = 2.0 - v, t3 = t * t * t;
+    const double c = C / h_pow_D(h);
+    return {c * t3 * t * (1.0 + 2.0 * v), -10.0 * c * t3 * inv_h * inv_h};
+  }
 };
 
 }  // namespace ignis::sph

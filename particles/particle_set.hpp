@@ -57,11 +57,15 @@ struct Rates {
   // Per pair k of the pair list: the acceleration of i is m_j g[k], that of j is -m_i g[k].
   // Kept so that the step can book the work of these forces with time-centred velocities.
   std::vector<Vec<D>> g;
+  // Per-particle factors of the pair terms, computed once per evaluation: P/rho^2, m/rho.
+  std::vector<double> P_over_rho2, volume;
 
   void resize(std::size_t n, std::size_t pairs) {
     dv.assign(n, Vec<D>::Zero());
     dx.assign(n, Vec<D>::Zero());
     for (auto* a : {&drho, &de, &de_conduction, &lap_e, &v_sig}) a->assign(n, 0.0);
+    P_over_rho2.resize(n);
+    volume.resize(n);
     g.assign(pairs, Vec<D>::Zero());
   }
 };

@@ -31,7 +31,11 @@ void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphPara
   using K = Wendland<D>;
   const std::size_t n = p.size();
   r.resize(n, pairs.size());
-  for (std::size_t a = 0; a < n; ++a) r.v_sig[a] = p.c[a];
+  for (std::size_t a = 0; a < n; ++a) {
+    r.v_sig[a] = p.c[a];
+    r.P_over_rho2[a] = p.P[a] / (p.rho[a] * p.rho[a]);
+    r.volume[a] = p.m[a] / p.rho[a];
+  }
   const double eps = prm.dissipation.epsilon;
   const double chi = prm.xsph_chi;
 
@@ -41,33 +45,31 @@ void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphPara
     const double r2 = rab.squaredNorm();
     const double h_ab = 0.5 * (p.h[a] + p.h[b]);
     const double dist = std::sqrt(r2);
-    const double F = K::gradient_factor(dist, h_ab);  // grad_a W_ab = rab * F
+    const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
     if (F == 0.0) continue;
     const Vec<D> vab = p.v[a] - p.v[b];
     const double vdotr = vab.dot(rab);
     const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
+    const double inv_rho_ab = 1.0 / rho_ab;
     const double c_ab = 0.5 * (p.c[a] + p.c[b]);
     const bool same = p.material[a] == p.material[b];
 
-    double Pa = p.P[a], Pb = p.P[b];
-    if (!same && prm.contact_no_tension) {
-      Pa = std::max(Pa, 0.0);
-      Pb = std::max(Pb, 0.0);
-    }
+    double stress = r.P_over_rho2[a] + r.P_over_rho2[b];
+    if (!same && prm.contact_no_tension)
+      stress = std::max(r.P_over_rho2[a], 0.0) + std::max(r.P_over_rho2[b], 0.0);
     const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr, r2,
                                 eps);
-    const double term = Pa / (p.rho[a] * p.rho[a]) + Pb / (p.rho[b] * p.rho[b]) + Pi;
+    const double term = stress + Pi;
     const Vec<D> g = -term * F * rab;
     r.g[k] = g;
     r.dv[a] += p.m[b] * g;
     r.dv[b] -= p.m[a] * g;
-    const double work = 0.5 * term * vdotr * F;
+    const double vF = vdotr * F;
+    const double work = 0.5 * term * vF;
     r.de[a] += p.m[b] * work;
     r.de[b] += p.m[a] * work;
-
-    const double vF = vdotr * F;
-    r.drho[a] += p.rho[a] * p.m[b] / p.rho[b] * vF;
-    r.drho[b] += p.rho[b] * p.m[a] / p.rho[a] * vF;
+    r.drho[a] += p.rho[a] * r.volume[b] * vF;
+    r.drho[b] += p.rho[b] * r.volume[a] * vF;
 
     const double vsig = c_ab - 2.0 * vdotr / std::max(dist, 1e-300);
     r.v_sig[a] = std::max(r.v_sig[a], vsig);
@@ -77,15 +79,16 @@ void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphPara
     const double de_ab = p.e[a] - p.e[b];
     const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
     if (lambda_ab > 0.0) {
-      const double cond = lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist * F /
-                          rho_ab;
+      const double cond = lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
+                          F * inv_rho_ab;
       r.de_conduction[a] += p.m[b] * cond;
       r.de_conduction[b] -= p.m[a] * cond;
     }
-    r.lap_e[a] += 2.0 * p.m[b] / p.rho[b] * de_ab * F;
-    r.lap_e[b] -= 2.0 * p.m[a] / p.rho[a] * de_ab * F;
+    const double lap = 2.0 * de_ab * F;
+    r.lap_e[a] += r.volume[b] * lap;
+    r.lap_e[b] -= r.volume[a] * lap;
     if (chi > 0.0) {
-      const double w = chi * K::value(dist, h_ab) / rho_ab;
+      const double w = chi * W * inv_rho_ab;
       r.dx[a] -= p.m[b] * w * vab;
       r.dx[b] += p.m[a] * w * vab;
     }

@@ -17,16 +17,18 @@ std::string default_out_dir(const std::string& deck_path) {
 }
 
 int compare_command(const std::vector<std::string>& dirs, double P_trig, double t_end,
-                    const std::string& json_path) {
+                    double ref_filter_ns, const std::string& json_path) {
   using namespace ignis::diagnostics;
   const std::string ref_dir = dirs.back();
-  const GaugeTable ref = read_gauges_csv(ref_dir + "/gauges.csv");
+  const GaugeTable ref =
+      filter_post_shock(read_gauges_csv(ref_dir + "/gauges.csv"), ref_filter_ns * 1e-3, P_trig);
   const CompareOptions opt{P_trig, t_end};
   std::vector<RunError> errors;
   ignis::io::Json out(ignis::io::Json::Object{});
   out.set("reference", ref_dir);
   out.set("P_trig_GPa", P_trig);
   out.set("t_end_us", t_end);
+  out.set("ref_filter_ns", ref_filter_ns);
   ignis::io::Json::Array runs;
   for (std::size_t r = 0; r + 1 < dirs.size(); ++r) {
     const RunError e = compare_runs(read_gauges_csv(dirs[r] + "/gauges.csv"), ref, opt);
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
   info->add_option("--set", sets, "override a deck key: key=value (repeatable)");
 
   std::vector<std::string> dirs;
-  double P_trig = 1.0, t_end = 0.4;
+  double P_trig = 1.0, t_end = 0.4, ref_filter_ns = 0.0;
   std::string json_path;
   auto* compare = app.add_subcommand(
       "compare", "gauge error indicators (Eqs. 3.1-3.11) of runs against a reference run");
@@ -101,6 +103,10 @@ int main(int argc, char** argv) {
       ->expected(2, -1);
   compare->add_option("--p-trig", P_trig, "arrival threshold P_trig (GPa)")->capture_default_str();
   compare->add_option("--t-end", t_end, "end of the e_a window (us)")->capture_default_str();
+  compare->add_option("--ref-filter-ns", ref_filter_ns,
+                      "moving average of the reference after the shock (ns; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   compare->add_option("--json", json_path, "also write the figures as JSON to this file");
 
   CLI11_PARSE(app, argc, argv);
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
       fmt::print("{}", ignis::describe_run(ignis::deck::Deck::load(deck_path, sets)));
       return 0;
     }
-    if (*compare) return compare_command(dirs, P_trig, t_end, json_path);
+    if (*compare) return compare_command(dirs, P_trig, t_end, ref_filter_ns, json_path);
   } catch (const ignis::deck::DeckError& e) {
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 64;

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -248,3 +250,25 @@ TEST_F(CsvFile, ErrorsNameFileAndLine) {
 
 }  // namespace
 }  // namespace ignis::diagnostics
+
+TEST(FilterPostShock, RemovesRingingAndKeepsTheFront) {
+  using namespace ignis::diagnostics;
+  // A step to 10 GPa at t = 0.1 us with ringing of amplitude 1 GPa and period 4 ns, sampled
+  // every 0.1 ns. A 4 ns moving average over whole periods removes the sine exactly (to the
+  // sampling of a period into 40 samples: a full period of samples sums to zero), and the
+  // samples within half a window of the front are left as they were.
+  GaugeTable t;
+  t.names = {"g"};
+  t.P.resize(1);
+  for (int k = 0; k <= 3000; ++k) {
+    const double time = k * 1e-4;
+    t.t.push_back(time);
+    t.P[0].push_back(time < 0.1 ? 0.0 : 10.0 + std::sin(2 * std::numbers::pi * (time - 0.1) / 0.004));
+  }
+  const GaugeTable f = filter_post_shock(t, 0.004 + 1e-9, 1.0);
+  for (std::size_t k = 0; k < t.t.size(); ++k) {
+    if (t.t[k] > 0.1 + 0.0021 && t.t[k] < 0.29) EXPECT_NEAR(f.P[0][k], 10.0, 0.03) << t.t[k];
+    if (t.t[k] <= 0.102) EXPECT_EQ(f.P[0][k], t.P[0][k]);
+  }
+  EXPECT_NEAR(arrival_time(f.t, f.P[0], 5.0), arrival_time(t.t, t.P[0], 5.0), 1e-15);
+}

@@ -190,6 +190,29 @@ RunError compare_runs(const GaugeTable& test, const GaugeTable& ref, const Compa
   return run;
 }
 
+GaugeTable filter_post_shock(const GaugeTable& table, double window, double P_trig) {
+  GaugeTable out = table;
+  if (window <= 0) return out;
+  const auto& t = table.t;
+  for (std::size_t g = 0; g < table.P.size(); ++g) {
+    const auto& P = table.P[g];
+    const double arrival = arrival_time(t, P, P_trig);
+    if (arrival < 0) continue;  // nothing arrived: nothing to filter
+    // Prefix sums make each window's mean O(1); the window is clipped at the arrival.
+    std::vector<double> prefix(P.size() + 1, 0.0);
+    for (std::size_t k = 0; k < P.size(); ++k) prefix[k + 1] = prefix[k] + P[k];
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      if (t[k] <= arrival + 0.5 * window) continue;
+      const auto lo = std::lower_bound(t.begin(), t.end(), std::max(arrival, t[k] - 0.5 * window));
+      const auto hi = std::upper_bound(t.begin(), t.end(), t[k] + 0.5 * window);
+      const auto a = static_cast<std::size_t>(lo - t.begin());
+      const auto b = static_cast<std::size_t>(hi - t.begin());
+      out.P[g][k] = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
+    }
+  }
+  return out;
+}
+
 std::vector<double> combined_error(const std::vector<RunError>& runs) {
   const double max_a = max_of(runs, &RunError::E_a);
   const double max_M = max_of(runs, &RunError::E_M);

@@ -43,6 +43,12 @@ double arrival_time(const std::vector<double>& t, const std::vector<double>& P, 
 // test run's times; outside its range the end values hold).
 double interpolate(const std::vector<double>& t, const std::vector<double>& P, double at);
 
+// The report filters its reference after the shock (section 3.1.1) to remove the ringing
+// of its low-dissipation run. This does the same with a centred moving average over
+// `window` (us), applied to each sample later than the gauge's arrival time plus half a
+// window and averaging only samples after the arrival, so the front itself stays sharp.
+GaugeTable filter_post_shock(const GaugeTable& table, double window, double P_trig);
+
 // Error indicators of a test run against a reference; gauges are matched by name, and a
 // gauge missing from either table is an error naming it.
 RunError compare_runs(const GaugeTable& test, const GaugeTable& ref, const CompareOptions& opt);
