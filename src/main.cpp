@@ -115,8 +115,8 @@ int main(int argc, char** argv) {
       const auto deck = ignis::deck::Deck::load(deck_path, sets);
       const std::string dir = out_dir.empty() ? default_out_dir(deck_path) : out_dir;
       const auto outcome = ignis::run_simulation(deck, dir, stderr);
-      fmt::print("{}: {} steps in {:.2f} s, exit: {}\n", dir, outcome.steps, outcome.wall_s,
-                 outcome.exit);
+      fmt::print("{}: {} steps in {:.2f} s, exit: {}\n{}", dir, outcome.steps, outcome.wall_s,
+                 outcome.exit, outcome.report);
       return outcome.exit_code;
     }
     if (*info) {

@@ -93,14 +93,43 @@ TEST(Kapton, RejectsDensityBeyondCompressionLimit) {
   const double rho_limit = k.rho0 / (1.0 - 1.0 / k.s);  // 1 - s eta = 0
   EXPECT_THROW(terms(k, rho_limit * 1.01), std::domain_error);
   EXPECT_NO_THROW(terms(k, rho_limit * 0.99));
-  EXPECT_NO_THROW(terms(k, 0.5 * k.rho0));  // expansion: same smooth formula
+  EXPECT_NO_THROW(terms(k, 0.5 * k.rho0));  // expansion: its own branch
+}
+
+TEST(Kapton, LinearExpansionBranchIsContinuousAtRho0) {
+  // Both branches have G(rho0) = 0 and dG/drho(rho0) = C0^2; the jump is only in the
+  // second derivative, so P and c^2 agree to round-off on either side of rho0.
+  for (EnergyForm f : kForms) {
+    const MieGruneisen k = kapton(f);
+    const double below = k.rho0 * (1 - 1e-12), above = k.rho0 * (1 + 1e-12);
+    EXPECT_NEAR(state(k, below, 0.7).P, state(k, above, 0.7).P, 1e-10);
+    EXPECT_NEAR(state(k, below, 0.7).c2, state(k, above, 0.7).c2, 1e-9);
+    EXPECT_NEAR(terms(k, below).dG_drho, k.C0 * k.C0, 1e-9);
+  }
+}
+
+TEST(Kapton, LinearExpansionKeepsSoundSpeedRealWhereEq237DoesNot) {
+  // The state a 25 um flyer's rear-surface particle reached at d/dx = 640 with SAD 0.1:
+  // rho = 0.8874, e = 0.828. Eq. 2.37 extended into tension gives c^2 < 0 there; the
+  // linear branch gives c^2 = C0^2 + gamma0 rho0 P / rho^2 (standard form), by hand
+  // P = 1.414 * 2.737^2 * (0.8874/1.414 - 1) + 0.76 * 1.414 * 0.828 = -3.9094... + 0.8898.
+  MieGruneisen k = kapton(EnergyForm::standard);
+  const double rho = 0.8874, e = 0.828;
+  const double P = 1.414 * 2.737 * 2.737 * (rho / 1.414 - 1.0) + 0.76 * 1.414 * e;
+  EXPECT_NEAR(state(k, rho, e).P, P, 1e-12);
+  EXPECT_NEAR(state(k, rho, e).c2, 2.737 * 2.737 + 0.76 * 1.414 * P / (rho * rho), 1e-12);
+  EXPECT_GT(state(k, rho, e).c2, 0.0);
+  k.linear_expansion = false;
+  EXPECT_LT(state(k, rho, e).c2, 0.0);
 }
 
 TEST(Kapton, SoundSpeedMatchesIsentrope) {
   for (EnergyForm f : kForms) {
     const MieGruneisen k = kapton(f);
     const auto P = [&](double r, double e) { return state(k, r, e).P; };
-    for (double mu : {0.9, 1.0, 1.2, 1.6})
+    // Not at rho0 itself: the expansion branch meets Eq. 2.37 there with a jump in d2P/drho2,
+    // which a central difference straddling it cannot resolve.
+    for (double mu : {0.7, 0.9, 0.999, 1.001, 1.2, 1.6})
       for (double e : {0.0, 0.5, 1.0, 3.0}) {
         const double rho = mu * k.rho0;
         expect_c2_matches_isentrope(state(k, rho, e).c2, isentrope_dP_drho(P, rho, e), "Kapton",

@@ -22,6 +22,7 @@ RunConfig make_config(const deck::Deck& d) {
                             : low == "exponential" ? LowDensityCorrection::exponential
                                                    : LowDensityCorrection::none;
   c.materials.mu_L = d.number("eos.mu_L");
+  c.materials.kapton_linear_expansion = d.string("eos.kapton_expansion") == "linear";
 
   auto& dis = c.sph.dissipation;
   dis.variable = d.string("dissipation.mode") == "variable";
@@ -62,6 +63,10 @@ RunConfig make_config(const deck::Deck& d) {
   c.snapshot_interval = d.number("output.snapshot_interval_us");
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.threads = static_cast<int>(d.integer("threads"));
+  if (c.threads != 1)
+    throw deck::DeckError(fmt::format("{}: key 'threads': expected 1 for the 1D scene (its pair "
+                                      "loop runs on one thread), got {}",
+                                      d.source(), c.threads));
   return c;
 }
 

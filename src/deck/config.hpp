@@ -23,6 +23,7 @@ struct MaterialsConfig {
   materials::EnergyForm form = materials::EnergyForm::standard;
   materials::LowDensityCorrection low_density = materials::LowDensityCorrection::power;
   double mu_L = 0.85;
+  bool kapton_linear_expansion = true;
 };
 
 struct RunConfig {

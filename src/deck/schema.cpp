@@ -31,7 +31,7 @@ std::vector<KeySpec> make_schema() {
   std::vector<KeySpec> s;
   s.push_back(choice("scene.kind", "flyer_1d", {"flyer_1d"},
                      "the scene: a flyer on a pellet, one-dimensional (plane, infinite width)"));
-  s.push_back(integer("threads", 1, 1, 1024, "OpenMP threads for the pair loops"));
+  s.push_back(integer("threads", 1, 1, 1024, "threads for the pair loops (1D scenes: 1)"));
 
   s.push_back(choice("flyer.material", "kapton", {"kapton"}, "flyer material"));
   s.push_back(required_num("flyer.thickness_um", 0, 1e5, "flyer thickness d (um)"));
@@ -52,6 +52,9 @@ std::vector<KeySpec> make_schema() {
                      "literal Eqs. 2.37/2.41 (omega mu rho e, gamma0 rho e)"));
   s.push_back(choice("eos.low_density", "power", {"power", "exponential", "none"},
                      "low-density correction of unreacted HNS-IV: A.16 (k = 1), A.25, or none"));
+  s.push_back(choice("eos.kapton_expansion", "linear", {"linear", "eq_2_37"},
+                     "Kapton in tension: rho0 C0^2 (rho/rho0 - 1) (hydrocode practice) or "
+                     "Eq. 2.37 extended to eta < 0"));
   s.push_back(num("eos.mu_L", 0.85, 0.1, 1.0, "mu_L of the exponential correction (A.25)",
                   true));
 

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
 
 #include "particles/time_step.hpp"
 #include "src/deck/config.hpp"
+#include "src/diagnostics/compare.hpp"
 #include "src/diagnostics/gauges.hpp"
 #include "src/driver/progress.hpp"
 #include "src/io/json.hpp"
@@ -76,6 +78,21 @@ io::Json deck_echo(const deck::Deck& d) {
   for (const auto& [key, v] : d.values())
     std::visit([&](const auto& x) { j.set(key, io::Json(x), true); }, v);
   return j;
+}
+
+// Per gauge: when the shock arrived (first P >= 1 GPa) and the peak pressure.
+std::string gauge_report(const diagnostics::Gauges& g, const std::vector<double>& depths) {
+  std::string out;
+  for (std::size_t k = 0; k < depths.size(); ++k) {
+    const auto& P = g.pressures()[k];
+    const double arrival = diagnostics::arrival_time(g.times(), P, 1.0);
+    const double peak = P.empty() ? 0.0 : *std::max_element(P.begin(), P.end());
+    out += arrival < 0 ? fmt::format("  gauge {:>6g} mm: no shock (P < 1 GPa), peak {:.3f} GPa\n",
+                                     depths[k], peak)
+                       : fmt::format("  gauge {:>6g} mm: shock at {:.4f} us, peak {:.3f} GPa\n",
+                                     depths[k], arrival, peak);
+  }
+  return out;
 }
 
 double relative(double now, double then, double scale) {
@@ -185,6 +202,10 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   s.set("drift", std::move(drift));
   s.set("exit", outcome.exit);
   dir.write("summary.json", s.dump());
+  outcome.report = gauge_report(gauges, cfg.gauge_depths) +
+                   fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
+                               relative(end.momentum, start.momentum, std::abs(start.momentum)),
+                               relative(end.energy, start.energy, start.kinetic));
   dir.write("gauges.csv", gauges.csv());
   dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}", outcome.steps, outcome.wall_s,
                       outcome.exit));
@@ -199,8 +220,9 @@ std::string describe_run(const deck::Deck& deck) {
   sph::StepWorkspace<1> work;
   sph::evaluate(p, work, cfg.sph, [&scene](Particles& q) { scene.materials.derive(q); });
   const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
-  // Behind the shock the sound speed roughly doubles: a first-order estimate of the steps.
-  const double steps = 2.0 * cfg.t_end / dt;
+  // The first step, taken at impact with the full closing speed in v_sig, is about the
+  // smallest of an inert run: t_end over it bounds the steps from above.
+  const double steps = cfg.t_end / dt;
   const double bytes_per_particle = 8.0 * (2 + 2 + 8) + 4 + 8.0 * (2 + 2 + 4) + 8.0 * 7;
   return fmt::format(
       "deck            {}\n"
@@ -209,7 +231,7 @@ std::string describe_run(const deck::Deck& deck) {
       "spacing         {:.4g} um (d/dx = {:g}), h = {:.4g} um\n"
       "pellet e0       {:.6g} kJ/g ({})\n"
       "first step      {:.4e} us\n"
-      "steps (est.)    {:.0f} to t = {:g} us\n"
+      "steps           at most ~{:.0f} to t = {:g} us\n"
       "particle-steps  {:.3e}\n"
       "memory (est.)   {:.1f} MB\n",
       deck.source(), deck.string("scene.kind"), p.n_real, scene.n_flyer, scene.n_pellet,

@@ -12,6 +12,7 @@ struct RunOutcome {
   std::string exit = "ok"; // or why not
   long steps = 0;
   double wall_s = 0;
+  std::string report;      // the run's figures in a few lines, for people
 };
 
 // Runs the deck into `out_dir`; progress goes to `progress` (may be null for silence).

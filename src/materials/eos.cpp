@@ -156,14 +156,7 @@ Jwl with_exponential_correction(Jwl j, double mu_L) {
 EosTerms terms(const MieGruneisen& m, double rho) {
   const double eta = 1.0 - m.rho0 / rho;
   const double d = 1.0 - m.s * eta;
-  if (!(d > 0.0))
-    throw std::domain_error("Mie-Grueneisen EOS: density " + std::to_string(rho) +
-                            " g/cm^3 is at or beyond the compression limit 1 - s eta = 0");
-  const double rc2 = m.rho0 * m.C0 * m.C0;
   EosTerms t;
-  t.G = rc2 * eta * (1.0 - 0.5 * m.gamma0 * eta) / (d * d);
-  // dG/deta simplifies to rho0 C0^2 (1 + (s - gamma0) eta) / (1 - s eta)^3.
-  t.dG_drho = rc2 * (1.0 + (m.s - m.gamma0) * eta) / (d * d * d) * (m.rho0 / (rho * rho));
   if (m.form == EnergyForm::literal) {
     t.K = m.gamma0 * rho;
     t.dK_drho = m.gamma0;
@@ -171,6 +164,19 @@ EosTerms terms(const MieGruneisen& m, double rho) {
     t.K = m.gamma0 * m.rho0;
     t.dK_drho = 0.0;
   }
+  if (eta < 0.0 && m.linear_expansion) {
+    // P = rho0 C0^2 (rho/rho0 - 1): continuous in P and dP/drho with the branch below at rho0.
+    t.G = m.rho0 * m.C0 * m.C0 * (rho / m.rho0 - 1.0);
+    t.dG_drho = m.C0 * m.C0;
+    return t;
+  }
+  if (!(d > 0.0))
+    throw std::domain_error("Mie-Grueneisen EOS: density " + std::to_string(rho) +
+                            " g/cm^3 is at or beyond the compression limit 1 - s eta = 0");
+  const double rc2 = m.rho0 * m.C0 * m.C0;
+  t.G = rc2 * eta * (1.0 - 0.5 * m.gamma0 * eta) / (d * d);
+  // dG/deta simplifies to rho0 C0^2 (1 + (s - gamma0) eta) / (1 - s eta)^3.
+  t.dG_drho = rc2 * (1.0 + (m.s - m.gamma0) * eta) / (d * d * d) * (m.rho0 / (rho * rho));
   return t;
 }
 

@@ -24,9 +24,14 @@ struct PressureSound {
 };
 
 // Eq. 2.37 (Lemons & Lund 1999; Tarver & Chidester 2014 parameters for Kapton).
+// The (1 - s eta)^-2 fit of the Hugoniot means nothing in tension; with `linear_expansion`
+// (the usual hydrocode practice) the cold term is rho0 C0^2 (rho/rho0 - 1) for eta < 0,
+// which keeps c^2 > 0 far into tension, where Eq. 2.37 turns over (c^2 < 0 near eta = -0.6
+// once heated: the rear-surface particle of a 25 um flyer reaches it at low dissipation).
 struct MieGruneisen {
   double rho0 = 1.414, C0 = 2.737, gamma0 = 0.76, s = 1.41;
   EnergyForm form = EnergyForm::standard;
+  bool linear_expansion = true;
 };
 
 enum class LowDensityCorrection { none, power, exponential };

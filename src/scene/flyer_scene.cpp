@@ -34,6 +34,7 @@ void fill_slab(sph::ParticleSet<1>& p, std::size_t first, std::size_t n, double 
 FlyerScene make_flyer_scene(const RunConfig& c) {
   FlyerScene s;
   s.materials.flyer = materials::kapton(c.materials.form);
+  s.materials.flyer.linear_expansion = c.materials.kapton_linear_expansion;
   s.materials.pellet = make_pellet_eos(c.materials);
   const auto& sc = c.scene;
   s.n_flyer = static_cast<std::size_t>(std::max(1.0, std::round(sc.thickness / sc.dx)));

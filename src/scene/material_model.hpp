@@ -24,9 +24,13 @@ struct MaterialModel {
   template <int D>
   void derive(sph::ParticleSet<D>& p) const {
     for (std::size_t a = 0; a < p.size(); ++a) {
-      const materials::PressureSound s =
-          p.material[a] == kKapton ? materials::state(flyer, p.rho[a], p.e[a])
-                                   : materials::mixture_state(pellet, p.rho[a], p.e[a], 0.0);
+      materials::PressureSound s;
+      try {
+        s = p.material[a] == kKapton ? materials::state(flyer, p.rho[a], p.e[a])
+                                     : materials::mixture_state(pellet, p.rho[a], p.e[a], 0.0);
+      } catch (const std::exception& e) {  // a density outside the EOS's domain
+        throw UnphysicalState(a, e.what());
+      }
       if (!(s.c2 >= 0.0) || !std::isfinite(s.P))
         throw UnphysicalState(a, std::isfinite(s.P) ? "imaginary sound speed (c^2 < 0)"
                                                     : "pressure is not a number");
