@@ -33,7 +33,9 @@ target_link_libraries(ignis_particles INTERFACE Eigen3::Eigen)
 # src/materials: pure functions of state.
 add_library(ignis_materials STATIC
   src/materials/eos.cpp
-  src/materials/hugoniot.cpp)
+  src/materials/hugoniot.cpp
+  src/materials/ignition_growth.cpp
+  src/materials/detonation.cpp)
 target_include_directories(ignis_materials PUBLIC ${PROJECT_SOURCE_DIR})
 
 # grid/ and coupling/: p4est and PETSc live only here.
@@ -51,8 +53,10 @@ add_library(ignis_core STATIC
   src/deck/deck.cpp
   src/deck/config.cpp
   src/scene/flyer_scene.cpp
+  src/scene/reaction.cpp
   src/driver/run.cpp
   src/driver/progress.cpp
+  src/driver/sweep.cpp
   src/io/json.cpp
   src/io/run_directory.cpp
   src/io/snapshot.cpp

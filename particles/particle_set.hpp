@@ -20,6 +20,10 @@ struct ParticleSet {
   std::vector<std::int32_t> material;
   // derived by the materials at the current state
   std::vector<double> P, c;
+  // burn fraction of reactive materials; empty when the scene has no reaction
+  std::vector<double> F;
+  // a particle's label from its creation: it follows the particle through every reordering
+  std::vector<std::uint32_t> id;
 
   // Ghosts (symmetry mirrors, halos, inflow buffers) are appended after the first n_real
   // particles; `origin` names the real particle each ghost copies.
@@ -32,7 +36,11 @@ struct ParticleSet {
     x.resize(n, Vec<D>::Zero());
     v.resize(n, Vec<D>::Zero());
     for (auto* a : {&rho, &e, &alpha, &lambda, &m, &h, &P, &c}) a->resize(n, 0.0);
+    if (!F.empty()) F.resize(n, 0.0);
     material.resize(n, 0);
+    const std::size_t old = id.size();
+    id.resize(n);
+    for (std::size_t a = old; a < n; ++a) id[a] = static_cast<std::uint32_t>(a);
   }
 
   // Reorders every per-particle array: new particle i is old particle perm[i].
@@ -43,7 +51,9 @@ struct ParticleSet {
     };
     apply(x); apply(v);
     for (auto* a : {&rho, &e, &alpha, &lambda, &m, &h, &P, &c}) apply(*a);
+    if (!F.empty()) apply(F);
     apply(material);
+    apply(id);
   }
 };
 

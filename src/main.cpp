@@ -3,17 +3,44 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <sstream>
 #include <filesystem>
+#include <thread>
 
+#include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
 #include "src/diagnostics/compare.hpp"
 #include "src/driver/run.hpp"
+#include "src/driver/sweep.hpp"
 #include "src/io/json.hpp"
 
 namespace {
 
 std::string default_out_dir(const std::string& deck_path) {
   return "runs/" + std::filesystem::path(deck_path).stem().string();
+}
+
+// "key=a:b[:c]" -> key and the numbers.
+std::pair<std::string, std::vector<double>> parse_range(const std::string& flag,
+                                                        const std::string& text, std::size_t n) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument(flag + ": expected key=" + (n == 3 ? "a:b:step" : "lo:hi") +
+                                ", got '" + text + "'");
+  std::vector<double> xs;
+  std::stringstream in(text.substr(eq + 1));
+  std::string part;
+  while (std::getline(in, part, ':')) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0')
+      throw std::invalid_argument(flag + ": '" + part + "' is not a number in '" + text + "'");
+    xs.push_back(x);
+  }
+  if (xs.size() != n)
+    throw std::invalid_argument(flag + ": expected key=" + (n == 3 ? "a:b:step" : "lo:hi") +
+                                ", got '" + text + "'");
+  return {text.substr(0, eq), xs};
 }
 
 int compare_command(const std::vector<std::string>& dirs, double P_trig, double t_end,
@@ -93,6 +120,23 @@ int main(int argc, char** argv) {
   info->add_option("deck", deck_path, "the TOML deck")->required();
   info->add_option("--set", sets, "override a deck key: key=value (repeatable)");
 
+  std::string vary, critical, criterion = "detonates";
+  double tol = 0.01;
+  int jobs = std::max(1u, std::thread::hardware_concurrency());
+  auto* sweep = app.add_subcommand("sweep", "many runs with one key varied; critical-value search");
+  sweep->add_option("deck", deck_path, "the TOML deck")->required();
+  auto* vary_opt = sweep->add_option("--vary", vary, "key=a:b:step: run every value");
+  auto* crit_opt = sweep->add_option("--critical", critical,
+                                     "key=lo:hi: bisect for the critical value (lo fails, hi passes)");
+  vary_opt->excludes(crit_opt);
+  sweep->add_option("--tol", tol, "bracket width that ends --critical")->capture_default_str();
+  sweep->add_option("--criterion", criterion, "detonates (f_d > 0) or within_L0 (f_d >= 1)")
+      ->capture_default_str();
+  sweep->add_option("--jobs", jobs, "cases run at once (default: the cores)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
+  sweep->add_option("--out", out_dir, "sweep directory (default runs/sweep-<deck name>)");
+
   std::vector<std::string> dirs;
   double P_trig = 1.0, t_end = 0.4, ref_filter_ns = 0.0;
   std::string json_path;
@@ -122,6 +166,28 @@ int main(int argc, char** argv) {
     if (*info) {
       fmt::print("{}", ignis::describe_run(ignis::deck::Deck::load(deck_path, sets)));
       return 0;
+    }
+    if (*sweep) {
+      if (vary.empty() == critical.empty())
+        throw std::invalid_argument("sweep: give one of --vary key=a:b:step or --critical key=lo:hi");
+      // Validate here, so that a bad deck or key fails before any case starts.
+      auto validate = [&](const std::string& key, double value) {
+        auto with_key = sets;
+        with_key.push_back(fmt::format("{}={:.17g}", key, value));
+        ignis::make_config(ignis::deck::Deck::load(deck_path, with_key));
+      };
+      ignis::SweepOptions opt{deck_path, sets,
+                              out_dir.empty() ? "runs/sweep-" + std::filesystem::path(deck_path).stem().string()
+                                              : out_dir,
+                              jobs};
+      if (!vary.empty()) {
+        const auto [key, r] = parse_range("--vary", vary, 3);
+        validate(key, r[0]);
+        return ignis::sweep_vary(opt, key, r[0], r[1], r[2]);
+      }
+      const auto [key, r] = parse_range("--critical", critical, 2);
+      validate(key, r[0]);
+      return ignis::sweep_critical(opt, key, r[0], r[1], tol, ignis::parse_criterion(criterion));
     }
     if (*compare) return compare_command(dirs, P_trig, t_end, ref_filter_ns, json_path);
   } catch (const ignis::deck::DeckError& e) {

@@ -4,6 +4,15 @@
 
 namespace ignis {
 
+double F0max_preset(const std::string& preset, double d) {
+  if (preset == "table_2_2") return 0.08;
+  if (preset == "tarver_thin") return 0.18;
+  if (preset == "d25") return 0.13;
+  if (preset == "d12_5") return 0.21;
+  // by_thickness: the calibration of the nearest thickness (12.5, 25, and 50 um or more).
+  return d < 0.01875 ? 0.21 : d < 0.0375 ? 0.13 : 0.08;
+}
+
 RunConfig make_config(const deck::Deck& d) {
   RunConfig c;
   auto& s = c.scene;
@@ -23,6 +32,15 @@ RunConfig make_config(const deck::Deck& d) {
                                                    : LowDensityCorrection::none;
   c.materials.mu_L = d.number("eos.mu_L");
   c.materials.kapton_linear_expansion = d.string("eos.kapton_expansion") == "linear";
+
+  auto& rx = c.reaction;
+  rx.enabled = d.boolean("reaction.enabled");
+  rx.F0max = d.has("reaction.F0max") ? d.number("reaction.F0max")
+                                     : F0max_preset(d.string("reaction.F0max_preset"), s.thickness);
+  rx.substeps_max = static_cast<int>(d.integer("reaction.substeps_max"));
+  rx.land_on_F0max = d.string("reaction.F0max_crossing") == "land";
+  rx.smoothing = d.boolean("reaction.smoothing");
+  rx.L0 = d.number("reaction.L0_mm");
 
   auto& dis = c.sph.dissipation;
   dis.variable = d.string("dissipation.mode") == "variable";

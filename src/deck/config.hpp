@@ -26,9 +26,22 @@ struct MaterialsConfig {
   bool kapton_linear_expansion = true;
 };
 
+struct ReactionConfig {
+  bool enabled = false;
+  double F0max = 0.08;
+  int substeps_max = 1000;
+  bool land_on_F0max = true;
+  bool smoothing = false;
+  double L0 = 1.0;  // mm
+};
+
+// F0max of a preset for a flyer of thickness d (mm).
+double F0max_preset(const std::string& preset, double d);
+
 struct RunConfig {
   FlyerSceneConfig scene;
   MaterialsConfig materials;
+  ReactionConfig reaction;
   sph::SphParams sph;
   double static_alpha = 0.5;   // SAD: alpha = lambda
   double cfl = 0.3;

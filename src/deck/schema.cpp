@@ -58,6 +58,24 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("eos.mu_L", 0.85, 0.1, 1.0, "mu_L of the exponential correction (A.25)",
                   true));
 
+  s.push_back(boolean("reaction.enabled", false,
+                      "Ignition & Growth burn of the pellet (section 2.5); off: inert pellet"));
+  s.push_back({"reaction.F0max", Type::number, std::nullopt, false, 0, 1, true, {},
+               "F0max of Eq. 2.52; when set it overrides reaction.F0max_preset"});
+  s.push_back(choice("reaction.F0max_preset", "by_thickness",
+                     {"by_thickness", "table_2_2", "tarver_thin", "d25", "d12_5"},
+                     "F0max: 0.08 (table_2_2), 0.18 (tarver_thin, d < 20 um in Tarver & "
+                     "Chidester), 0.13 (d25) or 0.21 (d12_5) of section 5.2; by_thickness "
+                     "takes the calibration nearest the flyer's d: 0.21 below 18.75 um, 0.13 "
+                     "below 37.5 um, else 0.08"));
+  s.push_back(integer("reaction.substeps_max", 1000, 1, 1e6,
+                      "N_sub,max of section 4.2; 1 is the reference predictor-corrector (4.1)"));
+  s.push_back(choice("reaction.F0max_crossing", "land", {"land", "step_over"},
+                     "a burn sub-step crossing F0max ends on it (land) or overshoots it"));
+  s.push_back(boolean("reaction.smoothing", false,
+                      "burn-ratio smoothing of section 4.3 (the report leaves it off)"));
+  s.push_back(num("reaction.L0_mm", 1.0, 0, 1e3, "reference length L0 of f_d (Eq. 5.1, mm)",
+                  true));
   s.push_back(choice("dissipation.mode", "variable", {"static", "variable"},
                      "artificial dissipation: static (SAD) or variable switches (VAD)"));
   s.push_back(num("dissipation.alpha", 0.5, 0, 10, "static mode: alpha = lambda (beta = 2 alpha)"));

@@ -11,11 +11,15 @@ class Progress {
  public:
   // `sink` also receives every plain line (the run's log.txt).
   Progress(double t_end, double interval_s, std::FILE* out, std::function<void(const std::string&)> sink);
-  void update(double t, long step, double dt, std::size_t particles, double wall_s);
-  void finish(double t, long step, double dt, std::size_t particles, double wall_s);
+  // max_F < 0: no reaction to report.
+  void update(double t, long step, double dt, std::size_t particles, double wall_s,
+              double max_F = -1);
+  void finish(double t, long step, double dt, std::size_t particles, double wall_s,
+              double max_F = -1);
 
  private:
-  std::string line(double t, long step, double dt, std::size_t particles, double wall_s) const;
+  std::string line(double t, long step, double dt, std::size_t particles, double wall_s,
+                   double max_F) const;
   double t_end_, interval_;
   std::FILE* out_;
   bool tty_;

@@ -16,6 +16,7 @@
 #include "src/io/run_directory.hpp"
 #include "src/io/snapshot.hpp"
 #include "src/scene/flyer_scene.hpp"
+#include "src/scene/reaction.hpp"
 
 namespace ignis {
 namespace {
@@ -55,6 +56,7 @@ io::SnapshotData snapshot_of(const Particles& p, double t) {
                {"energy", real(p.e)},        {"sound_speed", real(p.c)},
                {"alpha", real(p.alpha)},     {"lambda", real(p.lambda)},
                {"smoothing_length", real(p.h)}, {"mass", real(p.m)}};
+  if (!p.F.empty()) s.scalars.push_back({"burn_fraction", real(p.F)});
   s.material.assign(p.material.begin(), p.material.begin() + static_cast<long>(s.n));
   return s;
 }
@@ -95,6 +97,16 @@ std::string gauge_report(const diagnostics::Gauges& g, const std::vector<double>
   return out;
 }
 
+std::string reaction_report(const std::optional<Reaction>& r) {
+  if (!r) return "";
+  const std::string det = r->detonated()
+                              ? fmt::format("detonated: L_run = {:.4f} mm at t = {:.4f} us",
+                                            r->L_run(), r->t_det())
+                              : "no detonation";
+  return fmt::format("  reaction: max F = {:.4f}, {}, f_d = {:.4f}; sub-steps max {}, mean {:.2f}\n",
+                     r->max_F(), det, r->f_d(), r->substeps().max, r->substeps().mean());
+}
+
 double relative(double now, double then, double scale) {
   return scale > 0 ? std::abs(now - then) / scale : 0.0;
 }
@@ -123,6 +135,17 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
                              kHns);
   Progress progress(cfg.t_end, cfg.progress_interval_s, out ? out : stderr,
                     [&dir](const std::string& l) { dir.log(l); });
+
+  std::optional<Reaction> reaction;
+  if (cfg.reaction.enabled) {
+    p.F.assign(p.size(), 0.0);
+    std::vector<double> depth0(p.size(), 0.0);
+    for (std::size_t a = 0; a < p.size(); ++a) depth0[p.id[a]] = p.x[a][0];
+    reaction.emplace(cfg.reaction, scene.materials.pellet, kHns, std::move(depth0));
+    dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
+                        cfg.reaction.F0max, cfg.reaction.substeps_max,
+                        cfg.reaction.smoothing ? ", burn-ratio smoothing" : ""));
+  }
 
   sph::StepWorkspace<1> work;
   auto derive = [&scene](Particles& q) { scene.materials.derive(q); };
@@ -157,9 +180,10 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
       sph::advance(p, work, cfg.sph, dt, derive);
       t += dt;
       ++outcome.steps;
+      if (reaction) reaction->burn(p, work.pairs, dt, t);
       particle_time += dt * static_cast<double>(p.n_real);
       gauges.sample(p, t);
-      if (out) progress.update(t, outcome.steps, dt, p.n_real, wall());
+      if (out) progress.update(t, outcome.steps, dt, p.n_real, wall(), reaction ? reaction->max_F() : -1);
     }
   } catch (const UnphysicalState& e) {
     outcome.exit_code = 2;
@@ -171,7 +195,9 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   }
   write_snapshot();
   outcome.wall_s = wall();
-  if (out) progress.finish(t, outcome.steps, dt, p.n_real, outcome.wall_s);
+  if (out)
+    progress.finish(t, outcome.steps, dt, p.n_real, outcome.wall_s,
+                    reaction ? reaction->max_F() : -1);
   if (outcome.exit_code != 0) dir.log("FAILED: " + outcome.exit);
 
   const Totals end = totals(p);
@@ -188,12 +214,28 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   s.set("particles", std::move(parts));
   s.set("particle_steps_per_s",
         outcome.wall_s > 0 ? static_cast<double>(outcome.steps) * p.n_real / outcome.wall_s : 0.0);
-  // An inert pellet has no reaction: the reaction figures are null, not zero.
-  s.set("max_F", nullptr);
-  s.set("detonated", nullptr);
-  s.set("L_run_mm", nullptr);
-  s.set("t_det_us", nullptr);
-  s.set("f_d", nullptr);
+  if (reaction) {
+    s.set("max_F", reaction->max_F());
+    s.set("detonated", reaction->detonated());
+    s.set("L_run_mm", reaction->detonated() ? io::Json(reaction->L_run()) : io::Json());
+    s.set("t_det_us", reaction->detonated() ? io::Json(reaction->t_det()) : io::Json());
+    s.set("f_d", reaction->f_d());
+    io::Json rx(io::Json::Object{});
+    rx.set("F0max", cfg.reaction.F0max);
+    rx.set("substeps_max", static_cast<long>(cfg.reaction.substeps_max));
+    const auto& st = reaction->substeps();
+    rx.set("substeps.max", st.max, true);
+    rx.set("substeps.mean", st.mean(), true);
+    rx.set("substeps.mean_of_step_max", st.mean_step_max(), true);
+    s.set("reaction", std::move(rx));
+  } else {
+    // An inert pellet has no reaction: the reaction figures are null, not zero.
+    s.set("max_F", nullptr);
+    s.set("detonated", nullptr);
+    s.set("L_run_mm", nullptr);
+    s.set("t_det_us", nullptr);
+    s.set("f_d", nullptr);
+  }
   io::Json drift(io::Json::Object{});
   drift.set("mass", relative(end.mass, start.mass, start.mass));
   drift.set("momentum", relative(end.momentum, start.momentum, std::abs(start.momentum)));
@@ -202,7 +244,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   s.set("drift", std::move(drift));
   s.set("exit", outcome.exit);
   dir.write("summary.json", s.dump());
-  outcome.report = gauge_report(gauges, cfg.gauge_depths) +
+  outcome.report = gauge_report(gauges, cfg.gauge_depths) + reaction_report(reaction) +
                    fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
                                relative(end.momentum, start.momentum, std::abs(start.momentum)),
                                relative(end.energy, start.energy, start.kinetic));

@@ -35,6 +35,16 @@ class Json {
   void set(const std::string& key, Json value, bool dotted = false);
   std::string dump(int indent = 2) const;
 
+  // Parses JSON text (RFC 8259 without \u escapes beyond ASCII); throws std::runtime_error
+  // naming `where` and the offset on malformed input.
+  static Json parse(const std::string& text, const std::string& where = "json");
+  // Member access: a dotted path into nested objects ("drift.energy"); null if absent.
+  const Json& at(const std::string& path) const;
+  bool is_null() const { return std::holds_alternative<std::nullptr_t>(v_); }
+  double number() const;       // throws unless a number
+  bool boolean() const;        // throws unless a boolean
+  const std::string& string() const;
+
  private:
   void dump(std::string& out, int indent, int depth) const;
   std::variant<std::nullptr_t, bool, double, std::string, std::shared_ptr<Object>,

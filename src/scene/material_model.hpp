@@ -26,8 +26,9 @@ struct MaterialModel {
     for (std::size_t a = 0; a < p.size(); ++a) {
       materials::PressureSound s;
       try {
+        const double F = p.F.empty() ? 0.0 : p.F[a];
         s = p.material[a] == kKapton ? materials::state(flyer, p.rho[a], p.e[a])
-                                     : materials::mixture_state(pellet, p.rho[a], p.e[a], 0.0);
+                                     : materials::mixture_state(pellet, p.rho[a], p.e[a], F);
       } catch (const std::exception& e) {  // a density outside the EOS's domain
         throw UnphysicalState(a, e.what());
       }

@@ -1,0 +1,60 @@
+// The Ignition & Growth burn of the pellet's particles after each hydro step, and what the
+// report measures of it: max F, detonation, run distance, time to detonation, f_d (Eq. 5.1).
+//
+// Detonation (the report's Eq. 5.1 does not define it further): the first time any pellet
+// particle burns completely (F = 1; the burn integrator ends a step exactly at 1). L_run is
+// that particle's initial depth below the impact surface (a Lagrangian coordinate, like the
+// gauges), t_det the time. f_d = max F - 1 without detonation, L0 / L_run with it.
+#pragma once
+#include <vector>
+
+#include "particles/neighbours.hpp"
+#include "particles/particle_set.hpp"
+#include "src/deck/config.hpp"
+#include "src/materials/ignition_growth.hpp"
+
+namespace ignis {
+
+struct SubstepStats {
+  long max = 0;                  // most sub-steps of one particle in one step, over the run
+  double sum = 0, count = 0;     // over reacting particle-steps: the mean is sum/count
+  double step_max_sum = 0;       // sum over steps of each step's max (for its mean)
+  long steps = 0;
+  double mean() const { return count > 0 ? sum / count : 0.0; }
+  double mean_step_max() const { return steps > 0 ? step_max_sum / steps : 0.0; }
+};
+
+class Reaction {
+ public:
+  // depth0[id]: the initial depth of each particle (mm), indexed by particle id.
+  Reaction(const ReactionConfig& cfg, const materials::HnsEos& eos, int pellet_material,
+           std::vector<double> depth0);
+
+  // Burns every pellet particle over dt at its post-step (rho, e); updates F and P.
+  // `pairs` (the step's last pair list) is used only by the optional smoothing.
+  void burn(sph::ParticleSet<1>& p, const sph::PairList& pairs, double dt, double t_end_of_step);
+
+  double max_F() const { return max_F_; }
+  bool detonated() const { return detonated_; }
+  double L_run() const { return L_run_; }    // mm; meaningful when detonated
+  double t_det() const { return t_det_; }    // us
+  double f_d() const;
+  const SubstepStats& substeps() const { return stats_; }
+  long last_step_max() const { return last_step_max_; }
+
+ private:
+  void smooth(sph::ParticleSet<1>& p, const sph::PairList& pairs, const std::vector<double>& F_old);
+
+  materials::IgnitionGrowth ig_;
+  materials::HnsEos eos_;
+  ReactionConfig cfg_;
+  int pellet_;
+  std::vector<double> depth0_;
+  double max_F_ = 0, L_run_ = 0, t_det_ = 0;
+  bool detonated_ = false;
+  SubstepStats stats_;
+  long last_step_max_ = 0;
+  std::vector<double> F_old_, w_sum_, F_sum_;
+};
+
+}  // namespace ignis
