@@ -63,12 +63,13 @@ struct Rates {
   std::vector<Vec<D>> dv, dx;          // acceleration; XSPH-corrected velocity (Eq. 2.23)
   std::vector<double> drho, de;        // Eqs. 2.24, 2.26 (de: work and conduction)
   std::vector<double> de_conduction;   // the conduction part of de alone
-  std::vector<double> lap_e, v_sig;    // Eq. 2.7 of e (same material); Eq. 2.32
+  std::vector<double> lap_e, v_sig;    // Eq. 2.7 of thermal e (same material); Eq. 2.32
   // Per pair k of the pair list: the acceleration of i is m_j g[k], that of j is -m_i g[k].
   // Kept so that the step can book the work of these forces with time-centred velocities.
   std::vector<Vec<D>> g;
   // Per-particle factors of the pair terms, computed once per evaluation: P/rho^2, m/rho.
   std::vector<double> P_over_rho2, volume;
+  std::vector<double> e_thermal;  // the energy conduction acts on (rates.hpp)
 
   void resize(std::size_t n, std::size_t pairs) {
     dv.assign(n, Vec<D>::Zero());
@@ -76,6 +77,7 @@ struct Rates {
     for (auto* a : {&drho, &de, &de_conduction, &lap_e, &v_sig}) a->assign(n, 0.0);
     P_over_rho2.resize(n);
     volume.resize(n);
+    e_thermal.resize(n);
     g.assign(pairs, Vec<D>::Zero());
   }
 };

@@ -23,7 +23,20 @@ struct SphParams {
   double xsph_chi = 0.5;
   bool contact_no_tension = true;
   DissipationParams dissipation;
+  // Per material: the specific energy a unit of burn fraction has released (kJ/g). The
+  // energy e includes the chemical energy, so at one temperature burnt material has the
+  // lower e; conductivity and its switch act on the thermal part e + F q instead, which is
+  // e itself for inert material (empty: no reaction anywhere).
+  std::vector<double> heat_of_reaction;
 };
+
+// The energy that artificial conduction evens out (see SphParams::heat_of_reaction).
+template <int D>
+inline double thermal_energy(const ParticleSet<D>& p, const SphParams& prm, std::size_t a) {
+  if (p.F.empty()) return p.e[a];
+  const auto m = static_cast<std::size_t>(p.material[a]);
+  return p.e[a] + (m < prm.heat_of_reaction.size() ? p.F[a] * prm.heat_of_reaction[m] : 0.0);
+}
 
 template <int D>
 void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphParams& prm,
@@ -35,6 +48,7 @@ void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphPara
     r.v_sig[a] = p.c[a];
     r.P_over_rho2[a] = p.P[a] / (p.rho[a] * p.rho[a]);
     r.volume[a] = p.m[a] / p.rho[a];
+    r.e_thermal[a] = thermal_energy(p, prm, a);
   }
   const double eps = prm.dissipation.epsilon;
   const double chi = prm.xsph_chi;
@@ -76,7 +90,7 @@ void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphPara
     r.v_sig[b] = std::max(r.v_sig[b], vsig);
 
     if (!same) continue;
-    const double de_ab = p.e[a] - p.e[b];
+    const double de_ab = r.e_thermal[a] - r.e_thermal[b];
     const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
     if (lambda_ab > 0.0) {
       const double cond = lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
@@ -123,7 +137,7 @@ void switch_rates(const ParticleSet<D>& p, const Rates<D>& r, const DissipationP
     const double tau = p.h[a] / (d.decay_C * r.v_sig[a]);
     const double compression = std::max(r.drho[a] / p.rho[a], 0.0);  // max(-div v, 0)
     dalpha[a] = switch_rate(p.alpha[a], d.alpha_min, d.alpha_max, d.A, d.kappa, compression, tau);
-    const double src = conduction_source(p.h[a], r.lap_e[a], p.e[a], p.c[a], d.epsilon);
+    const double src = conduction_source(p.h[a], r.lap_e[a], r.e_thermal[a], p.c[a], d.epsilon);
     dlambda[a] = switch_rate(p.lambda[a], d.lambda_min, d.lambda_max, d.A_u, d.kappa_u, src, tau);
   }
 }

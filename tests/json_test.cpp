@@ -16,7 +16,7 @@ TEST(Json, RoundTripsNestedValues) {
   j.set("detonated", true);
   j.set("positions", std::vector<double>{0.02, 0.3});
   const Json back = Json::parse(j.dump(), "test");
-  EXPECT_EQ(back.at("drift.energy").number(), 3.5e-14);  // %.10g keeps 3.5e-14 exactly
+  EXPECT_EQ(back.at("drift.energy").number(), 3.5e-14);  // numbers round-trip exactly
   EXPECT_EQ(back.at("drift.mass").number(), 0.0);
   EXPECT_EQ(back.at("exit").string(), "ok \"quoted\"\n");
   EXPECT_TRUE(back.at("f_d").is_null());

@@ -17,23 +17,29 @@ Gauges::Gauges(std::vector<double> depths_mm, double interval_us, bool follow_ma
       interval_(interval_us),
       follow_(follow_material),
       pellet_(pellet_material),
-      P_(depth_.size()) {}
+      P_(depth_.size()),
+      F_(depth_.size()) {}
 
 Gauges::Reading Gauges::read(const sph::ParticleSet<1>& p, double x) const {
   using K = sph::Wendland<1>;
   double h_max = 0;
   for (double h : p.h) h_max = std::max(h_max, h);
   const auto [lo, hi] = sph::range_near(p, x, 2.0 * h_max);
-  double w_sum = 0, P_sum = 0, v_sum = 0;
+  double w_sum = 0, P_sum = 0, v_sum = 0, F_sum = 0;
+  const bool burning = !p.F.empty();
   for (std::size_t b = lo; b < hi; ++b) {
     if (p.material[b] != pellet_) continue;
     const double w = p.m[b] / p.rho[b] * K::value(std::abs(x - p.x[b][0]), p.h[b]);
     w_sum += w;
     P_sum += w * p.P[b];
     v_sum += w * p.v[b][0];
+    if (burning) F_sum += w * p.F[b];
   }
-  if (w_sum == 0.0) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
-  return {P_sum / w_sum, v_sum / w_sum};
+  if (w_sum == 0.0) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, 0.0, nan};
+  }
+  return {P_sum / w_sum, v_sum / w_sum, F_sum / w_sum};
 }
 
 void Gauges::sample(const sph::ParticleSet<1>& p, double t) {
@@ -47,8 +53,10 @@ void Gauges::sample(const sph::ParticleSet<1>& p, double t) {
     const double span = t - t_prev_;
     const double w = span > 0 ? (next_ - t_prev_) / span : 1.0;
     t_.push_back(next_);
-    for (std::size_t g = 0; g < x_.size(); ++g)
+    for (std::size_t g = 0; g < x_.size(); ++g) {
       P_[g].push_back((1 - w) * prev_[g].P + w * now[g].P);
+      F_[g].push_back((1 - w) * prev_[g].F + w * now[g].F);
+    }
     next_ = static_cast<double>(t_.size()) * interval_;
   }
   if (follow_)
@@ -58,16 +66,22 @@ void Gauges::sample(const sph::ParticleSet<1>& p, double t) {
   t_prev_ = t;
 }
 
-std::string Gauges::csv() const {
+namespace {
+std::string table(const std::vector<double>& t, const std::vector<double>& depth,
+                  const std::vector<std::vector<double>>& cols, char quantity) {
   std::string out = "t_us";
-  for (double d : depth_) out += fmt::format(",P_{:g}mm", d);
+  for (double d : depth) out += fmt::format(",{}_{:g}mm", quantity, d);
   out += "\n";
-  for (std::size_t k = 0; k < t_.size(); ++k) {
-    out += fmt::format("{:.9g}", t_[k]);
-    for (const auto& col : P_) out += fmt::format(",{:.9g}", col[k]);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    out += fmt::format("{:.9g}", t[k]);
+    for (const auto& col : cols) out += fmt::format(",{:.9g}", col[k]);
     out += "\n";
   }
   return out;
 }
+}  // namespace
+
+std::string Gauges::csv() const { return table(t_, depth_, P_, 'P'); }
+std::string Gauges::csv_F() const { return table(t_, depth_, F_, 'F'); }
 
 }  // namespace ignis::diagnostics

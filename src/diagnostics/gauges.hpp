@@ -22,11 +22,13 @@ class Gauges {
 
   const std::vector<double>& times() const { return t_; }
   const std::vector<std::vector<double>>& pressures() const { return P_; }
-  std::string csv() const;  // header t_us,P_<depth>mm,...
+  const std::vector<std::vector<double>>& burn_fractions() const { return F_; }
+  std::string csv() const;    // header t_us,P_<depth>mm,...
+  std::string csv_F() const;  // header t_us,F_<depth>mm,... (empty table without reaction)
 
  private:
   struct Reading {
-    double P, v;
+    double P, v, F;
   };
   Reading read(const sph::ParticleSet<1>& p, double x) const;
 
@@ -37,7 +39,7 @@ class Gauges {
   double t_prev_ = -1, next_ = 0;
   std::vector<Reading> prev_;
   std::vector<double> t_;
-  std::vector<std::vector<double>> P_;
+  std::vector<std::vector<double>> P_, F_;
 };
 
 }  // namespace ignis::diagnostics

@@ -118,7 +118,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
-  const RunConfig cfg = make_config(deck);
+  RunConfig cfg = make_config(deck);
   FlyerScene scene = make_flyer_scene(cfg);
   Particles& p = scene.particles;
   init_dissipation(p, cfg);
@@ -142,6 +142,9 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
     std::vector<double> depth0(p.size(), 0.0);
     for (std::size_t a = 0; a < p.size(); ++a) depth0[p.id[a]] = p.x[a][0];
     reaction.emplace(cfg.reaction, scene.materials.pellet, kHns, std::move(depth0));
+    // E0 of the products, per initial volume, is their heat of reaction per unit burn.
+    cfg.sph.heat_of_reaction.assign(2, 0.0);
+    cfg.sph.heat_of_reaction[kHns] = scene.materials.pellet.reacted.E0 / scene.materials.pellet.reacted.rho0;
     dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
                         cfg.reaction.F0max, cfg.reaction.substeps_max,
                         cfg.reaction.smoothing ? ", burn-ratio smoothing" : ""));
@@ -249,6 +252,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
                                relative(end.momentum, start.momentum, std::abs(start.momentum)),
                                relative(end.energy, start.energy, start.kinetic));
   dir.write("gauges.csv", gauges.csv());
+  if (reaction) dir.write("gauges_F.csv", gauges.csv_F());
   dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}", outcome.steps, outcome.wall_s,
                       outcome.exit));
   return outcome;

@@ -63,7 +63,7 @@ void Json::dump(std::string& out, int indent, int depth) const {
     out += *b ? "true" : "false";
   } else if (auto d = std::get_if<double>(&v_)) {
     // JSON has no NaN or infinity: they are written as null rather than lost silently.
-    out += std::isfinite(*d) ? fmt::format("{:.10g}", *d) : "null";
+    out += std::isfinite(*d) ? fmt::format("{}", *d) : "null";  // shortest exact form
   } else if (auto s = std::get_if<std::string>(&v_)) {
     out += quote(*s);
   } else if (auto o = std::get_if<std::shared_ptr<Object>>(&v_)) {
