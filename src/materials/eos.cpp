@@ -226,6 +226,19 @@ double mixture_pressure(const HnsEos& h, double rho, double e, double F) {
   return mixture_state(h, rho, e, F).P;
 }
 
+MixtureTerms mixture_terms(const HnsEos& h, double rho) {
+  return {terms(h.unreacted, rho), terms(h.reacted, rho)};
+}
+
+// The same P as mixture_state's (bit for bit at F = 0 and 1, where one component drops out).
+double mixture_pressure(const MixtureTerms& t, double e, double F) {
+  if (F == 0.0) return t.unreacted.G + t.unreacted.K * e;
+  if (F == 1.0) return t.reacted.G + t.reacted.K * e;
+  const double su = (1.0 - F) / t.unreacted.K;
+  const double sr = F / t.reacted.K;
+  return (e + su * t.unreacted.G + sr * t.reacted.G) / (su + sr);
+}
+
 double energy_at_pressure(const MieGruneisen& m, double rho, double P_target) {
   const EosTerms t = terms(m, rho);
   return (P_target - t.G) / t.K;

@@ -84,6 +84,14 @@ HnsEos hns4(EnergyForm form, LowDensityCorrection correction);
 PressureSound mixture_state(const HnsEos& h, double rho, double e, double F);
 double mixture_pressure(const HnsEos& h, double rho, double e, double F);
 
+// Both components' terms at one density: the burn integrator changes only F at fixed rho
+// and e, so it evaluates these (the exponentials) once per particle and step.
+struct MixtureTerms {
+  EosTerms unreacted, reacted;
+};
+MixtureTerms mixture_terms(const HnsEos& h, double rho);
+double mixture_pressure(const MixtureTerms& t, double e, double F);
+
 // The specific energy at which a material at rest at rho has P = P_target.
 double energy_at_pressure(const MieGruneisen& m, double rho, double P_target);
 double energy_at_pressure(const Jwl& j, double rho, double P_target);

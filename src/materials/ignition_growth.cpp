@@ -47,14 +47,41 @@ bool ignition_active(const IgnitionGrowth& ig, double mu, double F) {
 
 }  // namespace
 
+namespace {
+
+// x^p with Table 2.2's whole exponents (X = 4, y = 2, z = 3) by multiplication: the burn
+// runs per particle per sub-step, and pow() was most of its cost.
+double power(double x, double p) {
+  if (p == 2.0) return x * x;
+  if (p == 3.0) return x * x * x;
+  if (p == 4.0) {
+    const double x2 = x * x;
+    return x2 * x2;
+  }
+  return std::pow(x, p);
+}
+
+// x^p, reusing x^q = xq when the exponents agree (b = c = e and d = g in Table 2.2).
+double power_reusing(double x, double p, double q, double xq) {
+  return p == q ? xq : power(x, p);
+}
+
+}  // namespace
+
 RateTerms burn_rate_terms(const IgnitionGrowth& ig, double mu, double P, double F) {
   RateTerms t;
-  if (ignition_active(ig, mu, F))
-    t.ignition = ig.I * std::pow(1.0 - F, ig.b) * std::pow(mu - 1.0 - ig.a, ig.X);
-  if (P > 0.0 && F > 0.0 && F < ig.F1max)
-    t.growth1 = ig.G1 * std::pow(1.0 - F, ig.c) * std::pow(F, ig.d) * std::pow(P, ig.y);
-  if (P > 0.0 && F > ig.F2min && F < 1.0)
-    t.growth2 = ig.G2 * std::pow(1.0 - F, ig.e) * std::pow(F, ig.g) * std::pow(P, ig.z);
+  const double unburnt = 1.0 - F;
+  const double u_b = power(unburnt, ig.b);
+  if (ignition_active(ig, mu, F)) t.ignition = ig.I * u_b * power(mu - 1.0 - ig.a, ig.X);
+  const bool grow1 = P > 0.0 && F > 0.0 && F < ig.F1max;
+  const bool grow2 = P > 0.0 && F > ig.F2min && F < 1.0;
+  if (!grow1 && !grow2) return t;
+  const double F_d = power(F, ig.d);
+  if (grow1)
+    t.growth1 = ig.G1 * power_reusing(unburnt, ig.c, ig.b, u_b) * F_d * power(P, ig.y);
+  if (grow2)
+    t.growth2 = ig.G2 * power_reusing(unburnt, ig.e, ig.b, u_b) *
+                power_reusing(F, ig.g, ig.d, F_d) * power(P, ig.z);
   return t;
 }
 
@@ -67,9 +94,9 @@ namespace {
 // One particle over one hydro step: rho, e and hence mu are fixed.
 struct Particle {
   const IgnitionGrowth& ig;
-  const HnsEos& eos;
+  MixtureTerms eos;  // the components at this rho, evaluated once
   double rho, e, mu;
-  double pressure(double F) const { return mixture_pressure(eos, rho, e, F); }
+  double pressure(double F) const { return mixture_pressure(eos, e, F); }
   double rate(double F) const { return burn_rate(ig, mu, pressure(F), F); }
 };
 
@@ -125,7 +152,7 @@ double substep_length(double r0, double dt, int n_sub_max, double remaining) {
 // is left after a landing), which is the reference algorithm of section 4.1.
 BurnStep integrate_burn(const IgnitionGrowth& ig, const HnsEos& h, double rho, double e, double F,
                         double dt, int n_sub_max, F0maxCrossing crossing) {
-  const Particle p{ig, h, rho, e, rho / h.unreacted.rho0};
+  const Particle p{ig, mixture_terms(h, rho), rho, e, rho / h.unreacted.rho0};
   const int n_max = std::max(n_sub_max, 1);
   double P = p.pressure(F);
   double remaining = dt;
