@@ -328,12 +328,14 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
         # ---- momentum -------------------------------------------------------
         a = accel(na)
         dtc = 0.5 * (dt_old + dt)
-        if steps % energy_every == 0:
-            # integer-time velocity u^n = u^{n-1/2} + dt_old/2 a^n for the energy check
-            un = u[:na] + 0.5 * dt_old * a
-            E = 0.5 * np.sum(m_n[:na] * un * un) + np.sum(m_c * e)
-            drift_max = max(drift_max, abs(E - E0) / KE_phys)
+        check = steps % energy_every == 0
+        if check:
+            u_prev = u[:na].copy()
         u[:na] += dtc * a
+        if check:
+            # leapfrog kinetic energy at integer time: 0.5 m u^{n-1/2} u^{n+1/2}
+            E = 0.5 * np.sum(m_n[:na] * u_prev * u[:na]) + np.sum(m_c * e)
+            drift_max = max(drift_max, abs(E - E0) / KE_phys)
         if interface == "split":
             gap = x[Nf + 1] - x[Nf]
             if gap + dt * (u[Nf + 1] - u[Nf]) <= 0.0:
@@ -361,7 +363,7 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
         for mat, sl in ((flyer, slice(0, Nf)), (pellet, slice(Nf, nc))):
             G, dG, K, dK = mat.GK(rho_n[sl])
             dVs = dV[sl]
-            en[sl] = (e[sl] - (0.5 * (P[sl] + G) + qn[sl]) * dVs) / (1.0 + 0.5 * K * dVs)
+            en[sl] = (e[sl] - (0.5 * (P[sl] + G + q[sl] + qn[sl])) * dVs) / (1.0 + 0.5 * K * dVs)
             Pn[sl] = G + K * en[sl]
             c2n[sl] = dG + en[sl] * dK + K * Pn[sl] / rho_n[sl] ** 2
         cn = np.sqrt(np.maximum(c2n, 1e-12))
@@ -395,9 +397,9 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
             if front + 64 > na:
                 na = min(N + 2, front + 128)
 
-    # final energy: integer-time u = u^{n-1/2} + dt_old/2 a^n
-    un = u[:na] + 0.5 * dt_old * accel(na)
-    E = 0.5 * np.sum(m_n[:na] * un * un) + np.sum(m_c * e)
+    # final energy: leapfrog KE with u^{n+1/2} from one more kick
+    u_next = u[:na] + 0.5 * (dt_old + dt) * accel(na)
+    E = 0.5 * np.sum(m_n[:na] * u[:na] * u_next) + np.sum(m_c * e)
     drift_final = (E - E0) / KE_phys
     drift_max = max(drift_max, abs(drift_final))
     wall = time.time() - wall0
@@ -475,7 +477,7 @@ def test_eos():
     jump = float(pressure(HNS, np.array([r * (1 - 1e-12)]), 0.1)[0] - pressure(HNS, np.array([r * (1 + 1e-12)]), 0.1)[0])
     ok &= _check("HNS G continuous at mu_L", abs(jump) < 1e-9, "%.2e" % jump)
     worst = 0.0
-    for mat, rhos, es in ((Kapton, [1.2, 1.414, 1.6, 2.3], [0.0, 0.3]),
+    for mat, rhos, es in ((Kapton, [1.2, 1.40, 1.43, 1.6, 2.3], [0.0, 0.3]),
                           (HNS, [1.2, 1.4, 1.6, 2.0, 2.6], [HNS.e0, 0.5])):
         for rho in rhos:
             for e0 in es:
@@ -491,6 +493,7 @@ def test_eos():
                 fd = (p_on_isentrope(h) - p_on_isentrope(-h)) / (2 * h)
                 an = float(sound_speed2(mat, np.array([rho]), e0)[0])
                 worst = max(worst, abs(fd - an) / abs(an))
+    # (points avoid the branch kinks at rho0 (Kapton) and mu_L (HNS), where FD is O(h))
     ok &= _check("c^2 analytic vs finite difference", worst < 1e-6, "max rel err %.1e" % worst)
     return ok
 
