@@ -2,9 +2,14 @@
 """The inert 1D studies of the report's section 3, run with ignis and scored with
 `ignis compare` against the references of bench/reference_runs.sh.
 
-  bench/inert_studies.py convergence   # d = 50 um, 2.2 km/s, d/dx = 10 ... 320 (VAD, A = 5)
-  bench/inert_studies.py dissipation   # SAD01..SAD10, VAD01..VAD10 at d/dx = 160, d = 25, 50 um
-  bench/inert_studies.py stability     # 12.5 um at 3.3 km/s and 200 um at 1.5 km/s, d/dx = 40
+  bench/inert_studies.py convergence [REF]   # d = 50 um, 2.2 km/s, d/dx = 10 ... 320 (VAD, A = 5)
+  bench/inert_studies.py dissipation [REF]   # SAD01..SAD10, VAD01..VAD10, d/dx = 160, d = 25, 50 um
+  bench/inert_studies.py stability           # 12.5 um at 3.3 km/s and 200 um at 1.5 km/s, d/dx = 40
+
+REF is `lagrangian` (default: the independent finite-difference solution of
+tools/lagrangian_1d.py, converged at 800 cells per flyer thickness) or `sph` (the report's
+choice: SPH with SAD 0.1 at d/dx = 1280 (d = 50) or 640 (d = 25), filtered after the shock
+over 2 ns; bench/reference_runs.sh).
 
 Runs go to bench/out/<study>/, one at a time (timings are single-core), and each study
 prints a Markdown table; `convergence` also writes bench/out/convergence.csv and the PNG
@@ -20,9 +25,16 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
 OUT = os.path.join(ROOT, "bench", "out")
 DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
-REFS = {50: ("ref_d50_r1280_sad01", 2.2), 25: ("ref_d25_r640_sad01", 2.7)}
-P_TRIG = 0.5       # GPa: below the weakest peak (0.9 mm gauge, d = 25 um) of these runs
-REF_FILTER_NS = 2  # moving average of the reference after the shock (section 3.1.1)
+REFERENCES = {
+    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7", 2.7)}, 0),
+    "sph": ({50: ("ref_d50_r1280_sad01", 2.2), 25: ("ref_d25_r640_sad01", 2.7)}, 2),
+}
+REF_KIND = "lagrangian"
+P_TRIG = 0.5  # GPa: below the weakest peak (0.9 mm gauge, d = 25 um) of these runs
+
+
+def refs():
+    return REFERENCES[REF_KIND][0]
 
 
 def run(name, sets):
@@ -38,7 +50,7 @@ def run(name, sets):
 def compare(dirs, ref):
     path = os.path.join(OUT, "compare.json")
     subprocess.run([IGNIS, "compare", *dirs, os.path.join(OUT, ref), "--p-trig", str(P_TRIG),
-                    "--ref-filter-ns", str(REF_FILTER_NS), "--json", path],
+                    "--ref-filter-ns", str(REFERENCES[REF_KIND][1]), "--json", path],
                    check=True, stdout=subprocess.DEVNULL)
     with open(path) as f:
         return json.load(f)["runs"]
@@ -54,16 +66,17 @@ def convergence():
         rows.append({"name": "VAD05 d=50", "d_over_dx": r, "particles": s["particles"]["initial"],
                      "steps": s["steps"], "wall_s": s["wall_s"],
                      "rate": s["particle_steps_per_s"]})
-    for row, e in zip(rows, compare(dirs, REFS[50][0])):
+    for row, e in zip(rows, compare(dirs, refs()[50][0])):
         row.update(E_a=e["E_a"], E_M=e["E_M"], Delta_T=e["Delta_T_us"], e_S=e["e_S"])
-    with open(os.path.join(OUT, "convergence.csv"), "w", newline="") as f:
+    with open(os.path.join(OUT, f"convergence_{REF_KIND}.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["name", "d_over_dx", "E_a", "E_M", "Delta_T", "e_S",
                                           "wall_s"], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "plot_error_vs_time.py"),
-                    os.path.join(OUT, "convergence.csv"), "--out",
-                    os.path.join(ROOT, "bench", "convergence_d50.png")], check=True)
+                    os.path.join(OUT, f"convergence_{REF_KIND}.csv"), "--out",
+                    os.path.join(ROOT, "bench", f"convergence_d50_{REF_KIND}.png")], check=True)
+    print(f"reference: {REF_KIND}")
     print("| d/dx | particles | steps | wall (s) | particle-steps/s | E_a | E_M | Delta_T (ns) | e_S |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
@@ -83,11 +96,12 @@ SETTINGS = [("SAD01", ["dissipation.mode=static", "dissipation.alpha=0.1"]),
 
 
 def dissipation(resolution=160):
-    print(f"d/dx = {resolution}; e_S normalised over the 8 settings of each thickness")
+    print(f"d/dx = {resolution}; e_S normalised over the 8 settings of each thickness; "
+          f"reference: {REF_KIND}")
     print("| setting | d (um) | E_a | E_M | Delta_T (ns) | e_S | wall (s) |")
     print("|---|---|---|---|---|---|---|")
     for d in (25, 50):
-        ref, v = REFS[d]
+        ref, v = refs()[d]
         dirs, walls = [], []
         for name, sets in SETTINGS:
             out, s = run(f"dissipation/d{d}_{name}", [f"flyer.thickness_um={d}",
@@ -112,7 +126,11 @@ def stability():
 
 if __name__ == "__main__":
     studies = {"convergence": convergence, "dissipation": dissipation, "stability": stability}
-    if len(sys.argv) != 2 or sys.argv[1] not in studies:
+    if len(sys.argv) not in (2, 3) or sys.argv[1] not in studies:
         sys.exit(__doc__)
+    if len(sys.argv) == 3:
+        if sys.argv[2] not in REFERENCES:
+            sys.exit(f"REF: expected one of {', '.join(REFERENCES)}, got {sys.argv[2]}")
+        REF_KIND = sys.argv[2]
     os.makedirs(OUT, exist_ok=True)
     studies[sys.argv[1]]()

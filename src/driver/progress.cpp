@@ -21,10 +21,10 @@ std::string Progress::line(double t, long step, double dt, std::size_t particles
   return l;
 }
 
-void Progress::update(double t, long step, double dt, std::size_t particles, double wall_s,
+bool Progress::update(double t, long step, double dt, std::size_t particles, double wall_s,
                       double max_F) {
   const double every = tty_ ? 0.2 : interval_;
-  if (wall_s - last_wall_ < every) return;
+  if (wall_s - last_wall_ < every) return false;
   last_wall_ = wall_s;
   const std::string l = line(t, step, dt, particles, wall_s, max_F);
   if (tty_) {
@@ -35,6 +35,7 @@ void Progress::update(double t, long step, double dt, std::size_t particles, dou
     std::fflush(out_);
     if (sink_) sink_(l);
   }
+  return true;
 }
 
 void Progress::finish(double t, long step, double dt, std::size_t particles, double wall_s,

@@ -11,8 +11,8 @@ class Progress {
  public:
   // `sink` also receives every plain line (the run's log.txt).
   Progress(double t_end, double interval_s, std::FILE* out, std::function<void(const std::string&)> sink);
-  // max_F < 0: no reaction to report.
-  void update(double t, long step, double dt, std::size_t particles, double wall_s,
+  // max_F < 0: no reaction to report. Returns whether a line was written.
+  bool update(double t, long step, double dt, std::size_t particles, double wall_s,
               double max_F = -1);
   void finish(double t, long step, double dt, std::size_t particles, double wall_s,
               double max_F = -1);

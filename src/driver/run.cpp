@@ -186,7 +186,13 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
       if (reaction) reaction->burn(p, work.pairs, dt, t);
       particle_time += dt * static_cast<double>(p.n_real);
       gauges.sample(p, t);
-      if (out) progress.update(t, outcome.steps, dt, p.n_real, wall(), reaction ? reaction->max_F() : -1);
+      const bool shown =
+          out && progress.update(t, outcome.steps, dt, p.n_real, wall(), reaction ? reaction->max_F() : -1);
+      if (shown && reaction)
+        dir.log(fmt::format("  burn sub-steps: this step max {}, run max {}, mean {:.3f} per "
+                            "reacting particle-step",
+                            reaction->last_step_max(), reaction->substeps().max,
+                            reaction->substeps().mean()));
     }
   } catch (const UnphysicalState& e) {
     outcome.exit_code = 2;
@@ -253,8 +259,8 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
                                relative(end.energy, start.energy, start.kinetic));
   dir.write("gauges.csv", gauges.csv());
   if (reaction) dir.write("gauges_F.csv", gauges.csv_F());
-  dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}", outcome.steps, outcome.wall_s,
-                      outcome.exit));
+  dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
+                      outcome.wall_s, outcome.exit, outcome.report));
   return outcome;
 }
 
