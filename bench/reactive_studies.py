@@ -37,6 +37,11 @@ def sets_args(sets):
 def critical_velocity(name, d, sets, criterion, lo, hi):
     out = os.path.join(OUT, "critical", name)
     start = time.time()
+    done = os.path.join(out, "critical.json")
+    if os.path.exists(done):  # resume a study: this search has finished before
+        with open(done) as f:
+            c = json.load(f)
+        return c["critical"], c["runs"], float("nan")
     subprocess.run([IGNIS, "sweep", DECK, "--critical", f"flyer.velocity_km_s={lo}:{hi}",
                     "--tol", "0.01", "--criterion", criterion, "--jobs", str(JOBS), "--out", out,
                     *sets_args([f"flyer.thickness_um={d}", "output.snapshots=false", *sets])],

@@ -18,12 +18,21 @@ Scheme
   s = P^n + q^{n-1/2}, zero stress outside both free surfaces.
 * Viscosity (compressing cells only, du = u_R - u_L < 0):
   q = rho_{n+1/2} (c2 du^2 + c1 c |du|).
-* Energy: trapezoidal PdV work with the time-centred q,
-  e^{n+1} = e^n - (0.5 (P^n + P^{n+1}) + q) dV.  Because every EOS here is
-  P = G(rho) + K(rho) e (linear in e), the implicit equation is solved exactly:
-  e^{n+1} = (e^n - (0.5 (P^n + G^{n+1}) + q) dV) / (1 + 0.5 K^{n+1} dV).
-  This is the fixed point of the requested predictor-corrector (which is one
-  iteration of it), so it is at least as accurate and costs nothing extra.
+* Energy: trapezoidal PdV work,
+  e^{n+1} = e^n - (0.5 (P^n + P^{n+1}) + 0.5 (q^{n-1/2} + q^{n+1/2})) dV.
+  Because every EOS here is P = G(rho) + K(rho) e (linear in e), the implicit
+  equation is solved exactly:
+  e^{n+1} = (e^n - 0.5 (P^n + G^{n+1} + q^{n-1/2} + q^{n+1/2}) dV) / (1 + 0.5 K^{n+1} dV).
+  This is the fixed point of the requested predictor-corrector (one iteration
+  of it), so it is at least as accurate.  q is averaged over the two values
+  the momentum equation applies around this step (q^{n-1/2} in the kick at n,
+  q^{n+1/2} in the kick at n+1): with that choice the work done on the nodes
+  equals the internal-energy change exactly for a constant dt (leapfrog
+  kinetic energy 0.5 m u^{n-1/2} u^{n+1/2}), whereas using q^{n+1/2} alone
+  (the brief's form) leaves an O(dx) energy error in the shock (measured
+  6e-3 of KE0 at 200 cells/flyer vs 2e-4 with the average).  Remaining drift
+  comes from the variable dt and, in "clip" mode, from the tension that the
+  contact refuses to transmit.
 * Time step: dt = cfl * min_cells dx / (b + sqrt(b^2 + c^2)),
   b = 2 (c2 |du| + c1 c) in compressing cells (0 otherwise), i.e. the acoustic
   CFL combined with the explicit-diffusion limit of the viscous stress
@@ -85,9 +94,7 @@ class Kapton:
         G_t = r0 * C0 * C0 * (rho / r0 - 1.0)     # linear expansion branch
         G = np.where(comp, G_c, G_t)
         dG = np.where(comp, dG_c, C0 * C0)
-        K = np.full_like(rho, g0 * r0)
-        dK = np.zeros_like(rho)
-        return G, dG, K, dK
+        return G, dG, g0 * r0, 0.0
 
 
 class HNS:
@@ -110,11 +117,14 @@ class HNS:
     def G_mu(cls, mu):
         """JWL cold term G(mu) and dG/dmu (no low-density correction)."""
         A, B, R1, R2, w = cls.A, cls.B, cls.R1, cls.R2, cls.omega
-        x1 = np.exp(-R1 / mu)
-        x2 = np.exp(-R2 / mu)
-        G = A * (1 - w * mu / R1) * x1 + B * (1 - w * mu / R2) * x2 + w * mu * cls.E0
-        dG = (A * (-w / R1 + (1 - w * mu / R1) * R1 / mu ** 2) * x1
-              + B * (-w / R2 + (1 - w * mu / R2) * R2 / mu ** 2) * x2 + w * cls.E0)
+        inv = 1.0 / mu
+        t1 = A * np.exp(-R1 * inv)
+        t2 = B * np.exp(-R2 * inv)
+        h = t1 / R1 + t2 / R2
+        wmu = w * mu
+        G = t1 + t2 - wmu * h + wmu * cls.E0
+        # d/dmu [A (1 - w mu/R1) e^{-R1/mu}] = A (-w/R1 + (1 - w mu/R1) R1/mu^2) e^{-R1/mu}
+        dG = -w * h + inv * inv * (R1 * t1 + R2 * t2 - wmu * (t1 + t2)) + w * cls.E0
         return G, dG
 
     @classmethod
@@ -136,11 +146,13 @@ class HNS:
     def GK(cls, rho):
         mu = rho / cls.rho0
         low = mu < cls.mu_L
-        muc = np.where(low, cls.mu_L, mu)
-        G, dGmu = cls.G_mu(muc)
-        G = np.where(low, cls.G_L * cls.mu_L / mu, G)
-        dGmu = np.where(low, -cls.G_L * cls.mu_L / mu ** 2, dGmu)
-        return G, dGmu / cls.rho0, cls.omega * rho, np.full_like(rho, cls.omega)
+        if not np.any(low):                      # fast path: no expanded cells
+            G, dGmu = cls.G_mu(mu)
+        else:
+            G, dGmu = cls.G_mu(np.where(low, cls.mu_L, mu))
+            G = np.where(low, cls.G_L * cls.mu_L / mu, G)
+            dGmu = np.where(low, -cls.G_L * cls.mu_L / mu ** 2, dGmu)
+        return G, dGmu / cls.rho0, cls.omega * rho, cls.omega
 
 
 def bisect(f, a, b, tol=1e-14, it=200):
@@ -230,6 +242,14 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
     """Run the VNR scheme; return a dict with gauge histories and diagnostics.
 
     d, L in mm, v in mm/us, t_end and interval in us.
+
+    Layout: nodes 0..N+1 (node Nf = flyer contact node, Nf+1 = pellet contact
+    node).  Cell k spans nodes k, k+1, so cell arrays have N+2 entries:
+    0..Nf-1 flyer, Nf a zero-stress dummy "gap" cell between the two contact
+    nodes, Nf+1..N pellet, N+1 a zero-stress ghost (vacuum right of the
+    pellet).  With this layout the nodal force is simply s[k-1] - s[k]
+    everywhere, both bodies have free surfaces at the contact, and the
+    contact model only has to act on the two contact nodes.
     """
     wall0 = time.time()
     dx = d / cells_per_flyer
@@ -239,44 +259,41 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
     gauges = np.asarray(gauges, dtype=float)
     if np.any(gauges < 0.5 * dx) or np.any(gauges > (Np - 0.5) * dx):
         raise ValueError("gauge outside the pellet cell centres")
+    FS = slice(0, Nf)                    # flyer cells
+    PS_all = slice(Nf + 1, N + 1)        # pellet cells
 
-    # --- cells: 0..Nf-1 flyer, Nf..N-1 pellet -------------------------------
-    rho0 = np.concatenate([np.full(Nf, flyer.rho0), np.full(Np, pellet.rho0)])
-    m_c = rho0 * dx
-    V = 1.0 / rho0
-    e = np.concatenate([np.full(Nf, flyer.e0), np.full(Np, pellet.e0)])
-    P = np.empty(N)
-    c = np.empty(N)
-    q = np.zeros(N)
-    fs, ps = slice(0, Nf), slice(Nf, N)
-    for mat, sl in ((flyer, fs), (pellet, ps)):
-        P[sl] = pressure(mat, rho0[sl], e[sl])
-        c[sl] = np.sqrt(sound_speed2(mat, rho0[sl], e[sl]))
+    # --- cells ---------------------------------------------------------------
+    m_e = np.zeros(N + 2)                # mass per area (0 for dummy and ghost)
+    m_e[FS] = flyer.rho0 * dx
+    m_e[PS_all] = pellet.rho0 * dx
+    m_c = np.where(m_e > 0, m_e, 1.0)    # divisor for V (dummy/ghost: anything finite)
+    V = 1.0 / m_c * dx                   # dummy/ghost V is never used
+    e = np.zeros(N + 2)
+    P = np.zeros(N + 2)
+    c = np.ones(N + 2)                   # dummy/ghost c = 1 keeps the dt bound finite
+    q = np.zeros(N + 2)
+    for mat, sl in ((flyer, FS), (pellet, PS_all)):
+        rho = 1.0 / V[sl]
+        e[sl] = mat.e0
+        P[sl] = pressure(mat, rho, e[sl])
+        c[sl] = np.sqrt(sound_speed2(mat, rho, e[sl]))
 
-    # --- nodes: 0..Nf flyer (Nf = flyer interface node), Nf+1..N+1 pellet ----
+    # --- nodes -----------------------------------------------------------------
     x = np.concatenate([-d + dx * np.arange(Nf + 1), dx * np.arange(Np + 1)])
-    m_n = np.zeros(N + 2)
-    m_n[0:Nf] += 0.5 * m_c[0:Nf]
-    m_n[1:Nf + 1] += 0.5 * m_c[0:Nf]
-    m_n[Nf + 1:N + 1] += 0.5 * m_c[Nf:N]
-    m_n[Nf + 2:N + 2] += 0.5 * m_c[Nf:N]
+    m_n = 0.5 * (np.concatenate([[0.0], m_e[:-1]]) + m_e)
     mfI, mpI = m_n[Nf], m_n[Nf + 1]
     u = np.concatenate([np.full(Nf + 1, v), np.zeros(Np + 1)])
-    # Both interface nodes start at the momentum-conserving common velocity
+    # Both contact nodes start at the momentum-conserving common velocity
     # (what a single shared node of mass mfI + mpI would have).
     u[Nf] = u[Nf + 1] = mfI * v / (mfI + mpI)
-
-    # Stress work array with zero-stress padding: flyer cell k at S[k+1],
-    # pellet cell k (global index) at S[k+3]; S[0], S[Nf+1], S[Nf+2], S[N+3] = 0.
-    S = np.zeros(N + 4)
+    S = np.zeros(N + 2)                  # stress P + q, work array
     F = np.zeros(N + 2)
 
     # --- gauges: Lagrangian, between bracketing pellet cell centres ----------
     r = gauges / dx - 0.5
-    g_j = np.floor(r).astype(int)
-    g_j = np.minimum(g_j, Np - 2)
+    g_j = np.minimum(np.floor(r).astype(int), Np - 2)
     g_w = r - g_j
-    g_i = Nf + g_j
+    g_i = Nf + 1 + g_j
 
     def gauge_values():
         return (1.0 - g_w) * P[g_i] + g_w * P[g_i + 1]
@@ -287,91 +304,82 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
     g_old = gauge_values()
     samples[0] = g_old
     k_next = 1
-    # step-resolved arrival (P = 0.5 GPa) and peak, for diagnostics
-    p_trig = 0.5
+    p_trig = 0.5                         # step-resolved arrival and peak (diagnostics)
     arr_step = np.full(gauges.size, np.nan)
     peak_step = g_old.copy()
 
     # --- energy bookkeeping ----------------------------------------------------
-    KE_phys = 0.5 * flyer.rho0 * d * v * v
-    E0 = 0.5 * np.sum(m_n * u * u) + np.sum(m_c * e)
     KE0 = 0.5 * np.sum(m_n * u * u)
+    E0 = KE0 + np.sum(m_e * e)
     drift_max = 0.0
 
-    # --- window of active nodes (0..na-1) --------------------------------------
-    na = N + 2 if not window else min(N + 2, Nf + 1 + 80)
+    # --- window: nodes 0..na-1 move, cells 0..na-2 are updated, cell na-1 is a
+    # frozen rest cell (or the ghost once the window reaches the rear face).
+    na = N + 2 if not window else min(N + 2, Nf + 1 + 128)
     u_thr = 1e-13
 
     def accel(na):
         """Nodal accelerations of nodes 0..na-1 from s = P + q (zero outside)."""
-        nc = na - 2                       # cells 0..nc-1 are updated
-        kf = min(nc + 1, N)               # pellet cells written to S (incl. one frozen)
-        S[1:Nf + 1] = P[:Nf] + q[:Nf]
-        S[Nf + 3:kf + 3] = P[Nf:kf] + q[Nf:kf]
-        F[:Nf + 1] = S[0:Nf + 1] - S[1:Nf + 2]
-        F[Nf + 1:na] = S[Nf + 2:na + 1] - S[Nf + 3:na + 2]
+        np.add(P[:na], q[:na], out=S[:na])
+        F[0] = -S[0]
+        np.subtract(S[:na - 1], S[1:na], out=F[1:na])
         a = F[:na] / m_n[:na]
         if interface == "clip":
-            # shared node, compressive contact only
-            aI = (max(S[Nf], 0.0) - max(S[Nf + 3], 0.0)) / (mfI + mpI)
-            a[Nf] = a[Nf + 1] = aI
+            # one shared contact node; compressive contact only (no tension)
+            a[Nf] = a[Nf + 1] = (max(S[Nf - 1], 0.0) - max(S[Nf + 1], 0.0)) / (mfI + mpI)
         return a
 
-    t = 0.0
-    # first step: acoustic limit only (no viscosity yet)
+    # First step: the impact is a velocity jump v across the contact, so start
+    # from the viscous bound of that jump instead of the (much larger) acoustic
+    # one; a large dt drop at the impact is what spoils energy conservation of
+    # the variable-step leapfrog.  Afterwards dt may grow by at most 2 %/step.
+    cmax = float(np.max(c[:N + 1]))
+    b0 = 2.0 * (c2 * v + c1 * cmax)
+    dt = cfl * dx / (b0 + math.sqrt(b0 * b0 + cmax * cmax))
     dt_old = 0.0
-    dt = cfl * dx / np.max(c)
+    t = 0.0
     steps = 0
     while t < t_end - 1e-15:
         dt = min(dt, t_end - t)
-        nc = na - 2
-        # ---- momentum -------------------------------------------------------
+        nc = na - 1
+        # ---- momentum (kick, contact, drift) --------------------------------
         a = accel(na)
-        dtc = 0.5 * (dt_old + dt)
         check = steps % energy_every == 0
         if check:
             u_prev = u[:na].copy()
-        u[:na] += dtc * a
+        u[:na] += 0.5 * (dt_old + dt) * a
         if check:
             # leapfrog kinetic energy at integer time: 0.5 m u^{n-1/2} u^{n+1/2}
-            E = 0.5 * np.sum(m_n[:na] * u_prev * u[:na]) + np.sum(m_c * e)
-            drift_max = max(drift_max, abs(E - E0) / KE_phys)
+            E = 0.5 * np.sum(m_n[:na] * u_prev * u[:na]) + np.sum(m_e * e)
+            drift_max = max(drift_max, abs(E - E0) / KE0)
         if interface == "split":
-            gap = x[Nf + 1] - x[Nf]
-            if gap + dt * (u[Nf + 1] - u[Nf]) <= 0.0:
+            if (x[Nf + 1] - x[Nf]) + dt * (u[Nf + 1] - u[Nf]) <= 0.0:
                 # closing contact: perfectly inelastic, momentum-conserving join
-                uc = (mfI * u[Nf] + mpI * u[Nf + 1]) / (mfI + mpI)
-                u[Nf] = u[Nf + 1] = uc
+                u[Nf] = u[Nf + 1] = (mfI * u[Nf] + mpI * u[Nf + 1]) / (mfI + mpI)
         x[:na] += dt * u[:na]
-        # ---- cell kinematics ------------------------------------------------
-        Vn = np.concatenate([x[1:Nf + 1] - x[0:Nf], x[Nf + 2:nc + 2] - x[Nf + 1:nc + 1]])
-        du = np.concatenate([u[1:Nf + 1] - u[0:Nf], u[Nf + 2:nc + 2] - u[Nf + 1:nc + 1]])
-        width = Vn.copy()
-        Vn /= m_c[:nc]
+        # ---- cell kinematics and viscosity ----------------------------------
+        width = x[1:nc + 1] - x[:nc]
+        Vn = width / m_c[:nc]
+        Vn[Nf] = 1.0                                     # dummy gap cell: keep finite
+        adu = np.maximum(u[:nc] - u[1:nc + 1], 0.0)     # |du| in compressing cells, else 0
         Vo = V[:nc]
         dV = Vn - Vo
-        rho_h = 2.0 / (Vn + Vo)
         cc = c[:nc]
-        comp = du < 0.0
-        adu = np.abs(du)
-        qn = np.where(comp, rho_h * (c2 * du * du + c1 * cc * adu), 0.0)
+        qn = (2.0 / (Vn + Vo)) * adu * (c2 * adu + c1 * cc)
+        qn[Nf] = 0.0
         # ---- energy (exact trapezoidal solve, EOS linear in e) -------------
-        rho_n = 1.0 / Vn
-        Pn = np.empty(nc)
-        c2n = np.empty(nc)
-        en = np.empty(nc)
-        for mat, sl in ((flyer, slice(0, Nf)), (pellet, slice(Nf, nc))):
-            G, dG, K, dK = mat.GK(rho_n[sl])
+        for mat, sl in ((flyer, FS), (pellet, slice(Nf + 1, nc))):
+            rho_n = 1.0 / Vn[sl]
+            G, dG, K, dK = mat.GK(rho_n)
             dVs = dV[sl]
-            en[sl] = (e[sl] - (0.5 * (P[sl] + G + q[sl] + qn[sl])) * dVs) / (1.0 + 0.5 * K * dVs)
-            Pn[sl] = G + K * en[sl]
-            c2n[sl] = dG + en[sl] * dK + K * Pn[sl] / rho_n[sl] ** 2
-        cn = np.sqrt(np.maximum(c2n, 1e-12))
+            en = (e[sl] - 0.5 * (P[sl] + G + q[sl] + qn[sl]) * dVs) / (1.0 + 0.5 * K * dVs)
+            Pn = G + K * en
+            c2n = dG + en * dK + K * Pn * Vn[sl] ** 2
+            e[sl] = en
+            P[sl] = Pn
+            c[sl] = np.sqrt(np.maximum(c2n, 1e-12))
         V[:nc] = Vn
-        e[:nc] = en
-        P[:nc] = Pn
         q[:nc] = qn
-        c[:nc] = cn
         t += dt
         steps += 1
         # ---- gauges -----------------------------------------------------------
@@ -386,10 +394,12 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
         np.maximum(peak_step, g_new, out=peak_step)
         g_old = g_new
         # ---- next time step ---------------------------------------------------
-        b = np.where(comp, 2.0 * (c2 * adu + c1 * cn), 0.0)
-        dt_new = cfl * np.min(width / (b + np.sqrt(b * b + cn * cn)))
+        cc = c[:nc]
+        b = 2.0 * (c2 * adu + c1 * cc * (adu > 0.0))
+        lim = width / (b + np.sqrt(b * b + cc * cc))
+        lim[Nf] = np.inf                                 # the dummy gap cell has no dynamics
         dt_old = dt
-        dt = min(dt_new, 1.2 * dt)
+        dt = min(cfl * float(np.min(lim)), 1.02 * dt)
         # ---- grow the window --------------------------------------------------
         if window and na < N + 2 and steps % 16 == 0:
             moving = np.flatnonzero(np.abs(u[Nf + 1:na]) > u_thr)
@@ -399,14 +409,14 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
 
     # final energy: leapfrog KE with u^{n+1/2} from one more kick
     u_next = u[:na] + 0.5 * (dt_old + dt) * accel(na)
-    E = 0.5 * np.sum(m_n[:na] * u[:na] * u_next) + np.sum(m_c * e)
-    drift_final = (E - E0) / KE_phys
+    E = 0.5 * np.sum(m_n[:na] * u[:na] * u_next) + np.sum(m_e * e)
+    drift_final = (E - E0) / KE0
     drift_max = max(drift_max, abs(drift_final))
-    wall = time.time() - wall0
     return dict(t=t_samp, P=samples, gauges=gauges, cells=N, steps=steps,
-                wall_s=wall, dx_um=dx * 1e3, c1=c1, c2=c2, cfl=cfl,
+                wall_s=time.time() - wall0, dx_um=dx * 1e3, c1=c1, c2=c2, cfl=cfl,
                 interface=interface, energy_drift=drift_final,
-                energy_drift_max=drift_max, KE0_discrete=KE0, KE0_physical=KE_phys,
+                energy_drift_max=drift_max, KE0_discrete=KE0,
+                KE0_physical=0.5 * flyer.rho0 * d * v * v,
                 arrival_step=arr_step, peak_step=peak_step,
                 u_interface=float(u[Nf]), gap=float(x[Nf + 1] - x[Nf]))
 
@@ -552,6 +562,13 @@ def test_energy_and_window():
     s = simulate(interface="split", **kw)
     diff = float(np.max(np.abs(a["P"] - b["P"])))
     ok = _check("window on/off identical", diff < 1e-9, "max |dP| %.1e GPa" % diff)
+    # The contact model only matters once the flyer release puts the contact
+    # in tension (late tail of the 0.02 mm gauge); the pulse must not notice.
+    ma, ms = gauge_metrics(a), gauge_metrics(s)
+    diff = max(max(abs(ma[g]["arrival_us"] - ms[g]["arrival_us"]), abs(ma[g]["peak_GPa"] - ms[g]["peak_GPa"])) for g in ma)
+    ok &= _check("clip vs split: same arrivals and peaks", diff < 1e-6, "max diff %.1e" % diff)
+    diff = float(np.max(np.abs(a["P"][:, 1] - s["P"][:, 1])))
+    ok &= _check("clip vs split: same 0.2 mm history", diff < 1e-6, "max |dP| %.1e GPa" % diff)
     ok &= _check("energy drift clip (50 cells, 0.08 us) < 1e-3", a["energy_drift_max"] < 1e-3, "%.2e" % a["energy_drift_max"])
     ok &= _check("energy drift split (50 cells, 0.08 us) < 1e-3", s["energy_drift_max"] < 1e-3, "%.2e" % s["energy_drift_max"])
     return ok

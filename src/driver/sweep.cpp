@@ -26,16 +26,17 @@ std::string case_name(const std::string& key, double value) {
   return fmt::format("{}={:.6g}", key, value);
 }
 
+// The running binary itself: /proc/self/exe stays valid even when the file is rebuilt or
+// removed during a long sweep, and every case then runs the same code as the sweep.
 std::string self_executable() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("sweep: cannot find the ignis executable (/proc/self/exe)");
-  return p.string();
+  if (!std::filesystem::exists("/proc/self/exe"))
+    throw std::runtime_error("sweep: cannot find the ignis executable (/proc/self/exe)");
+  return "/proc/self/exe";
 }
 
 pid_t spawn_case(const std::string& exe, const SweepOptions& opt, const std::string& key,
                  double value, const std::string& dir) {
-  std::vector<std::string> args = {exe, "run", opt.deck, "--out", dir};
+  std::vector<std::string> args = {"ignis", "run", opt.deck, "--out", dir};
   for (const auto& s : opt.sets) args.insert(args.end(), {"--set", s});
   args.insert(args.end(), {"--set", fmt::format("{}={:.17g}", key, value)});
   std::vector<char*> argv;
