@@ -121,20 +121,25 @@ def run(name, sets):
 
 
 def substeps():
-    """Fig. 4.1: the burn without sub-steps (N_sub,max = 1) and with them (1000)."""
+    """Fig. 4.1: the burn without sub-steps (N_sub,max = 1) and with them (1000), with the
+    report's plain step over F0max and with ignis' landing on it."""
     base = ["flyer.thickness_um=100", "flyer.velocity_km_s=1.7", "resolution.d_over_dx=80",
             "time.end_us=0.5", "output.snapshot_interval_us=0.05"]
-    print("| N_sub,max | wall (s) | steps | sub-steps max | mean | mean step max | F noise | P noise (GPa) | max F | detonated |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for n in (1, 1000):
-        s = run(f"substeps/n{n}", base + [f"reaction.substeps_max={n}"])
-        noise = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "profile_noise.py"),
-                                os.path.join(OUT, f"substeps/n{n}")],
-                               check=True, capture_output=True, text=True).stdout.split()
-        st = s["reaction"]["substeps"]
-        print(f"| {n} | {s['wall_s']:.2f} | {s['steps']} | {st['max']} | {st['mean']:.2f} | "
-              f"{st['mean_of_step_max']:.2f} | {noise[0]} | {noise[1]} | {s['max_F']:.3f} | "
-              f"{s['detonated']} |")
+    print("| F0max crossing | N_sub,max | wall (s) | steps | sub-steps max | mean | mean step max | "
+          "F noise | P noise (GPa) | max F | L_run (mm) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for crossing in ("step_over", "land"):
+        for n in (1, 1000):
+            name = f"substeps/{crossing}_n{n}"
+            s = run(name, base + [f"reaction.substeps_max={n}", f"reaction.F0max_crossing={crossing}"])
+            noise = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "profile_noise.py"),
+                                    os.path.join(OUT, name)],
+                                   check=True, capture_output=True, text=True).stdout.split()
+            st = s["reaction"]["substeps"]
+            L = s["L_run_mm"]
+            print(f"| {crossing} | {n} | {s['wall_s']:.2f} | {s['steps']} | {st['max']} | "
+                  f"{st['mean']:.2f} | {st['mean_of_step_max']:.2f} | {noise[0]} | {noise[1]} | "
+                  f"{s['max_F']:.3f} | {'-' if L is None else round(L, 4)} |")
 
 
 def cost():

@@ -2,7 +2,6 @@
 // Chapman-Jouguet state of a steady detonation, and the F0max presets.
 #include <gtest/gtest.h>
 #include <fmt/format.h>
-#include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
@@ -141,25 +140,8 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
 
   // The last snapshot (t = 0.4 us): walk back from the pressure spike to the sonic point.
   const std::string snap = dir + "/snapshots/0001.h5";
-  const hid_t f = H5Fopen(snap.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  ASSERT_GE(f, 0);
-  auto read = [&](const char* name, std::vector<double>& v, std::size_t n, std::size_t cols) {
-    v.resize(n * cols);
-    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(d);
-  };
-  const hid_t d = H5Dopen2(f, "pressure", H5P_DEFAULT);
-  const hid_t space = H5Dget_space(d);
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space, &n, nullptr);
-  H5Sclose(space);
-  H5Dclose(d);
-  std::vector<double> P, c, vel;
-  read("pressure", P, n, 1);
-  read("sound_speed", c, n, 1);
-  read("velocity", vel, n, 3);
-  H5Fclose(f);
+  const auto P = test::read_dataset(snap, "pressure"), c = test::read_dataset(snap, "sound_speed");
+  const auto vel = test::read_dataset(snap, "velocity");
   const std::size_t spike = static_cast<std::size_t>(std::max_element(P.begin(), P.end()) - P.begin());
   std::size_t k = spike;
   while (k > 0 && vel[3 * k] + c[k] >= D) --k;  // particles are sorted by x

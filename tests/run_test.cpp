@@ -1,6 +1,5 @@
 // Whole runs: conservation, the run directory, loud failures, and the flyer-pellet contact.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <cmath>
 #include <filesystem>
@@ -26,27 +25,11 @@ struct Contact {
 };
 
 Contact read_contact(const std::string& file) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  auto read = [&](const char* name, hid_t type, void* out) {
-    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
-    H5Dclose(d);
-  };
-  const hid_t d = H5Dopen2(f, "mass", H5P_DEFAULT);
-  const hid_t s = H5Dget_space(d);
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(s, &n, nullptr);
-  H5Sclose(s);
-  H5Dclose(d);
-  std::vector<double> pos(3 * n), vel(3 * n), mass(n);
-  std::vector<int> mat(n);
-  read("position", H5T_NATIVE_DOUBLE, pos.data());
-  read("velocity", H5T_NATIVE_DOUBLE, vel.data());
-  read("mass", H5T_NATIVE_DOUBLE, mass.data());
-  read("material", H5T_NATIVE_INT, mat.data());
-  H5Fclose(f);
+  const auto pos = test::read_dataset(file, "position"), vel = test::read_dataset(file, "velocity");
+  const auto mass = test::read_dataset(file, "mass"), mat = test::read_dataset(file, "material");
+  const std::size_t n = mass.size();
   Contact c{-1e300, 1e300, 0};
-  for (hsize_t a = 0; a < n; ++a) {
+  for (std::size_t a = 0; a < n; ++a) {
     if (mat[a] == 0) {
       c.flyer_front = std::max(c.flyer_front, pos[3 * a]);
       c.flyer_momentum += mass[a] * vel[3 * a];

@@ -1,5 +1,7 @@
 // Helpers shared by the tests that run whole simulations.
 #pragma once
+#include <hdf5.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,6 +42,26 @@ snapshot_interval_us = 0.05
 inline RunOutcome run_deck(const std::string& text, const std::vector<std::string>& sets,
                            const std::string& dir) {
   return run_simulation(deck::Deck::parse(text, "test deck", sets), dir, nullptr);
+}
+
+// One dataset of a snapshot, as doubles (integer datasets are converted by HDF5); an
+// N x 3 dataset comes back flattened row by row. Throws if the file or dataset is missing.
+inline std::vector<double> read_dataset(const std::string& file, const char* name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + file);
+  const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  if (d < 0) {
+    H5Fclose(f);
+    throw std::runtime_error(file + ": no dataset " + name);
+  }
+  const hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<double> v(static_cast<std::size_t>(n));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
 }
 
 }  // namespace ignis::testing

@@ -30,13 +30,17 @@ Scheme
   equals the internal-energy change exactly for a constant dt (leapfrog
   kinetic energy 0.5 m u^{n-1/2} u^{n+1/2}), whereas using q^{n+1/2} alone
   (the brief's form) leaves an O(dx) energy error in the shock (measured
-  6e-3 of KE0 at 200 cells/flyer vs 2e-4 with the average).  Remaining drift
-  comes from the variable dt and, in "clip" mode, from the tension that the
-  contact refuses to transmit.
+  5e-3 of KE0 at 200 cells/flyer in the first 16 ns, vs 5e-6 with the
+  average).  The small residual comes from the variable dt; in "clip" mode
+  the contact also does not conserve energy once it refuses tension
+  (a few 1e-4 of KE0 in the full problem).
 * Time step: dt = cfl * min_cells dx / (b + sqrt(b^2 + c^2)),
   b = 2 (c2 |du| + c1 c) in compressing cells (0 otherwise), i.e. the acoustic
   CFL combined with the explicit-diffusion limit of the viscous stress
-  (q acts like a viscosity nu = (c2|du| + c1 c) dx); cfl = 0.4; growth <= 20 %/step.
+  (q acts like a viscosity nu = (c2|du| + c1 c) dx); cfl = 0.4.  The first
+  step uses this bound for the impact jump |du| = v_f, and dt may grow by at
+  most 2 %/step: sudden dt changes are what breaks the leapfrog's energy
+  conservation (drift 2e-4 -> 5e-6 of KE0 in the plateau test).
 * Interface (two coincident nodes, one per body):
   - "clip" (default, as specified): the two nodes move as one, and the force
     on that shared node uses max(s, 0) of the flyer-side and pellet-side cell
@@ -61,6 +65,7 @@ import argparse
 import json
 import math
 import os
+import sys
 import time
 
 import numpy as np
@@ -535,7 +540,7 @@ def test_plateau():
     Us = 0.03 / (tb - ta)
     ok &= _check("shock speed 0.01->0.04 mm", abs(Us / Us_ref - 1) < 1e-2, "%.4f vs %.4f mm/us" % (Us, Us_ref))
     ok &= _check("interface velocity", abs(res["u_interface"] / u_ref - 1) < 5e-3, "%.4f vs %.4f" % (res["u_interface"], u_ref))
-    ok &= _check("energy drift (plateau run) < 2e-4", res["energy_drift_max"] < 2e-4, "%.2e" % res["energy_drift_max"])
+    ok &= _check("energy drift (plateau run) < 2e-5", res["energy_drift_max"] < 2e-5, "%.2e" % res["energy_drift_max"])
     return ok
 
 
@@ -570,7 +575,7 @@ def test_energy_and_window():
     diff = float(np.max(np.abs(a["P"][:, 1] - s["P"][:, 1])))
     ok &= _check("clip vs split: same 0.2 mm history", diff < 1e-6, "max |dP| %.1e GPa" % diff)
     ok &= _check("energy drift clip (50 cells, 0.08 us) < 1e-3", a["energy_drift_max"] < 1e-3, "%.2e" % a["energy_drift_max"])
-    ok &= _check("energy drift split (50 cells, 0.08 us) < 1e-3", s["energy_drift_max"] < 1e-3, "%.2e" % s["energy_drift_max"])
+    ok &= _check("energy drift split (50 cells, 0.08 us) < 5e-5", s["energy_drift_max"] < 5e-5, "%.2e" % s["energy_drift_max"])
     return ok
 
 
@@ -588,7 +593,27 @@ def self_test():
 # ----------------------------------------------------------------------------
 
 
+def _reexec_with_sticky_malloc():
+    """Re-run this script once with glibc malloc told to keep freed memory.
+
+    Every numpy temporary here is 0.1-0.4 MB; by default glibc returns such
+    blocks to the OS on free (mmap threshold / heap trimming), so each new
+    temporary page-faults again.  On the test VM that made a time step 2.5x
+    (large grids) to 18x (the JWL kernel alone) slower.  Results are unchanged.
+    """
+    if os.environ.get("LAGRANGIAN_1D_MALLOC") == "1":
+        return
+    env = dict(os.environ, LAGRANGIAN_1D_MALLOC="1",
+               MALLOC_MMAP_THRESHOLD_=str(64 << 20), MALLOC_TOP_PAD_=str(256 << 20),
+               MALLOC_TRIM_THRESHOLD_=str(1 << 30))
+    try:
+        os.execve(sys.executable, [sys.executable, os.path.abspath(__file__)] + sys.argv[1:], env)
+    except OSError:
+        pass                                      # just run slower
+
+
 def main():
+    _reexec_with_sticky_malloc()
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--thickness-um", type=float, default=50.0)
     ap.add_argument("--velocity-km-s", type=float, default=2.2)
