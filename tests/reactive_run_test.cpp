@@ -185,3 +185,43 @@ TEST(Reaction, SummaryReportsSubstepStatistics) {
   EXPECT_GE(s.at("reaction.substeps.mean").number(), 1.0);  // over reacting particle-steps
   EXPECT_LE(s.at("reaction.substeps.mean").number(), s.at("reaction.substeps.max").number());
 }
+
+namespace {
+
+// RMS of F_i - (F_{i-1} + F_{i+1})/2 over burning pellet particles (0 < F < 1) of a snapshot,
+// whose particles are sorted by x (the 1D order): the particle-to-particle noise of F.
+double burn_noise(const std::string& snap) {
+  const auto F = test::read_dataset(snap, "burn_fraction");
+  const auto mat = test::read_dataset(snap, "material");
+  double sum = 0;
+  int n = 0;
+  for (std::size_t a = 1; a + 1 < F.size(); ++a) {
+    if (mat[a - 1] != 1 || mat[a] != 1 || mat[a + 1] != 1 || !(F[a] > 0 && F[a] < 1)) continue;
+    const double d = F[a] - 0.5 * (F[a - 1] + F[a + 1]);
+    sum += d * d;
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : 0.0;
+}
+
+}  // namespace
+
+TEST(Reaction, BurnRatioSmoothingRemovesParticleNoise) {
+  // Section 4.3: F replaced by its Shepard mean over pellet neighbours where that does not
+  // lower it. At d/dx = 20, 2.3 km/s, 0.2 us the noise of F falls from 3.2e-3 to 2.3e-4
+  // (measured, tools/profile_noise.py); the bound asks for a factor 4. (Smoothed, the same
+  // flyer no longer detonates by 0.3 us: the restriction the report saw for thin flyers.)
+  auto noise = [](bool smoothing) {
+    const std::string dir = test::fresh_dir(fmt::format("smoothing_{}", smoothing));
+    const auto out = test::run_deck(kReactiveDeck,
+                                    {"resolution.d_over_dx=20", "time.end_us=0.2",
+                                     fmt::format("reaction.smoothing={}", smoothing),
+                                     "output.snapshots=true", "output.snapshot_interval_us=0.2"},
+                                    dir);
+    EXPECT_EQ(out.exit_code, 0) << out.exit;
+    return burn_noise(dir + "/snapshots/0001.h5");
+  };
+  const double plain = noise(false), smooth = noise(true);
+  EXPECT_GT(plain, 0.0);
+  EXPECT_LT(smooth, 0.25 * plain) << "plain " << plain << ", smoothed " << smooth;
+}
