@@ -6,14 +6,17 @@
   bench/inert_studies.py dissipation [REF]   # SAD01..SAD10, VAD01..VAD10, d/dx = 160, d = 25, 50 um
   bench/inert_studies.py stability           # 12.5 um at 3.3 km/s and 200 um at 1.5 km/s, d/dx = 40
 
+REUSE=1 scores runs already in bench/out again instead of rerunning them (the wall times
+are then those of the earlier runs).
+
 REF is `lagrangian` (default: the independent finite-difference solution of
 tools/lagrangian_1d.py, converged at 800 cells per flyer thickness) or `sph` (the report's
 choice: SPH with SAD 0.1 at d/dx = 1280 (d = 50) or 640 (d = 25), filtered after the shock
 over 2 ns; bench/reference_runs.sh).
 
 Runs go to bench/out/<study>/, one at a time (timings are single-core), and each study
-prints a Markdown table; `convergence` also writes bench/out/convergence.csv and the PNG
-bench/convergence_d50.png (tools/plot_error_vs_time.py).
+prints a Markdown table; `convergence` also writes bench/out/convergence_<REF>.csv and the
+PNG bench/convergence_d50_<REF>.png (tools/plot_error_vs_time.py).
 """
 import csv
 import json
@@ -26,7 +29,7 @@ IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
 OUT = os.path.join(ROOT, "bench", "out")
 DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
 REFERENCES = {
-    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7", 2.7)}, 0),
+    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7_c400", 2.7)}, 0),
     "sph": ({50: ("ref_d50_r1280_sad01", 2.2), 25: ("ref_d25_r640_sad01", 2.7)}, 2),
 }
 REF_KIND = "lagrangian"
@@ -39,6 +42,10 @@ def refs():
 
 def run(name, sets):
     out = os.path.join(OUT, name)
+    summary = os.path.join(out, "summary.json")
+    if os.environ.get("REUSE") and os.path.exists(summary):  # score old runs again, no rerun
+        with open(summary) as f:
+            return out, json.load(f)
     args = [IGNIS, "run", DECK, "--out", out, "--set", "output.snapshots=false"]
     for s in sets:
         args += ["--set", s]
