@@ -31,9 +31,11 @@ Scheme
   kinetic energy 0.5 m u^{n-1/2} u^{n+1/2}), whereas using q^{n+1/2} alone
   (the brief's form) leaves an O(dx) energy error in the shock (measured
   5e-3 of KE0 at 200 cells/flyer in the first 16 ns, vs 5e-6 with the
-  average).  The small residual comes from the variable dt; in "clip" mode
-  the contact also does not conserve energy once it refuses tension
-  (a few 1e-4 of KE0 in the full problem).
+  average).  The small residual comes from the variable dt.  In "clip" mode
+  the contact does not conserve energy once it refuses tension (its node is
+  pulled by neither side, yet both adjacent cells still do PdV work on it):
+  |drift| up to ~3e-3 of KE0 in the full d = 25 um problem, while "split"
+  stays below 1e-4 with identical gauges (0.3-0.9 mm).
 * Time step: dt = cfl * min_cells dx / (b + sqrt(b^2 + c^2)),
   b = 2 (c2 |du| + c1 c) in compressing cells (0 otherwise), i.e. the acoustic
   CFL combined with the explicit-diffusion limit of the viscous stress
@@ -49,16 +51,28 @@ Scheme
     surface node; they are kinematically joined (momentum-conserving
     inelastic contact) only while the contact is closing / compressive, so a
     gap can open.  Identical to "clip" while the contact is in compression.
-* Window: cells ahead of the leading disturbance are exactly at rest; they are
-  frozen (not updated) until the disturbance (|u| > 1e-13 mm/us) gets within
-  64 nodes of the window edge.  This only saves time; --no-window disables it.
+* Window: cells ahead of the leading disturbance are at rest; they are
+  frozen (not updated) until the disturbance (|u| > 1e-9 mm/us) gets within
+  64 nodes of the window edge.  This only saves time (2-3x); the self-test
+  checks it against --no-window.
 
 Gauges are Lagrangian (fixed initial depth), report P (not P+q) linearly
 interpolated between the two pellet cells whose initial centres bracket the
 depth, and are sampled every --interval-ns (linear interpolation in time).
 
 Run ``--self-test`` for the built-in validation (EOS, Hugoniot impedance
-match, impact plateau, shock speed, energy conservation, symmetric impact).
+match, impact plateau, shock speed, energy conservation, symmetric impact,
+window and contact-model invariance; about 1 s).
+
+Usage:
+  /usr/bin/python3 tools/lagrangian_1d.py --thickness-um 50 --velocity-km-s 2.2 \
+      --pellet-mm 1.5 --cells-per-flyer 400 --t-end 0.4 --out DIR \
+      [--gauges 0.02,0.3,0.5,0.7,0.9] [--c1 0.1 --c2 1.5] [--interval-ns 0.25] \
+      [--cfl 0.4] [--interface clip|split] [--no-window]
+Writes DIR/gauges.csv (t_us,P_<depth>mm,...) and DIR/summary.json (cells,
+steps, wall_s, dx_um, c1, c2, energy_drift = (E - E0)/KE0 at t_end, plus
+per-gauge arrival time at P = 0.5 GPa and peak P, from the 0.25-ns samples
+and step-resolved).
 """
 
 import argparse
@@ -321,7 +335,11 @@ def simulate(d, v, L, cells_per_flyer, t_end, gauges=(0.02, 0.3, 0.5, 0.7, 0.9),
     # --- window: nodes 0..na-1 move, cells 0..na-2 are updated, cell na-1 is a
     # frozen rest cell (or the ghost once the window reaches the rear face).
     na = N + 2 if not window else min(N + 2, Nf + 1 + 128)
-    u_thr = 1e-13
+    # A node counts as disturbed above 1e-9 mm/us: well above the rest-state
+    # rounding noise (~1e-12 mm/us, from V = dx/m evaluated with x ~ 1 mm),
+    # which would otherwise drag the window ahead of the shock, and far below
+    # anything a gauge can see (rho c u ~ 5e-9 GPa).
+    u_thr = 1e-9
 
     def accel(na):
         """Nodal accelerations of nodes 0..na-1 from s = P + q (zero outside)."""
@@ -441,13 +459,17 @@ def arrival_time(t, p, trig=0.5):
 
 
 def gauge_metrics(res, trig=0.5):
+    """Per gauge: arrival at trig and peak, from the samples and step-resolved.
+    A gauge that never reaches trig gets None (JSON null), not NaN."""
+    def num(x):
+        return None if math.isnan(x) else float(x)
     out = {}
     for k, g in enumerate(res["gauges"]):
         p = res["P"][:, k]
-        out[fmt_g(g)] = dict(arrival_us=arrival_time(res["t"], p, trig),
+        out[fmt_g(g)] = dict(arrival_us=num(arrival_time(res["t"], p, trig)),
                              peak_GPa=float(np.max(p)),
                              t_peak_us=float(res["t"][int(np.argmax(p))]),
-                             arrival_step_us=float(res["arrival_step"][k]),
+                             arrival_step_us=num(res["arrival_step"][k]),
                              peak_step_GPa=float(res["peak_step"][k]))
     return out
 
@@ -458,7 +480,8 @@ def write_run(res, out, args_dict):
     with open(os.path.join(out, "gauges.csv"), "w") as f:
         f.write("t_us," + ",".join(names) + "\n")
         for i, t in enumerate(res["t"]):
-            row = [0.0 if abs(p) < 1e-12 else p for p in res["P"][i]]
+            # rest-state rounding noise (~1e-11 GPa) is written as 0
+            row = [0.0 if abs(p) < 1e-9 else p for p in res["P"][i]]
             f.write("%.10g," % t + ",".join("%.9g" % p for p in row) + "\n")
     summ = {"solver": "lagrangian_1d", "cells": res["cells"], "steps": res["steps"],
             "wall_s": round(res["wall_s"], 3), "dx_um": res["dx_um"], "c1": res["c1"],
@@ -566,7 +589,7 @@ def test_energy_and_window():
     b = simulate(window=False, **kw)
     s = simulate(interface="split", **kw)
     diff = float(np.max(np.abs(a["P"] - b["P"])))
-    ok = _check("window on/off identical", diff < 1e-9, "max |dP| %.1e GPa" % diff)
+    ok = _check("window on/off identical", diff < 1e-7, "max |dP| %.1e GPa" % diff)
     # The contact model only matters once the flyer release puts the contact
     # in tension (late tail of the 0.02 mm gauge); the pulse must not notice.
     ma, ms = gauge_metrics(a), gauge_metrics(s)
@@ -642,7 +665,8 @@ def main():
     summ = write_run(res, args.out, vars(args))
     print("cells %d steps %d wall %.1f s drift %.2e" % (res["cells"], res["steps"], res["wall_s"], res["energy_drift"]))
     for g, m in summ["gauges"].items():
-        print("  %5s mm  t(0.5 GPa) = %.5f us  peak = %.4f GPa at %.4f us" % (g, m["arrival_us"], m["peak_GPa"], m["t_peak_us"]))
+        arr = "%.5f us" % m["arrival_us"] if m["arrival_us"] is not None else "never"
+        print("  %5s mm  t(0.5 GPa) = %s  peak = %.4f GPa at %.4f us" % (g, arr, m["peak_GPa"], m["t_peak_us"]))
 
 
 if __name__ == "__main__":
