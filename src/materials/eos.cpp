@@ -105,15 +105,45 @@ Jwl hns4_reacted(EnergyForm form) {
   return j;
 }
 
-double jwl_G(const Jwl& j, double mu) {
-  return j.A * (1.0 - j.omega * mu / j.R1) * std::exp(-j.R1 / mu) +
-         j.B * (1.0 - j.omega * mu / j.R2) * std::exp(-j.R2 / mu) + j.omega * mu * j.E0;
+namespace {
+
+// exp(-R1/mu) and exp(-R2/mu). When R1 is a whole multiple n of R2 (Table 2.1: 10 for the
+// unreacted, 3 for the reacted HNS) the first is the second to the n: one exponential per
+// evaluation instead of two, the EOS being most of a step's cost.
+struct JwlExp {
+  double e1, e2;
+};
+
+JwlExp jwl_exponentials(const Jwl& j, double mu) {
+  const double e2 = std::exp(-j.R2 / mu);
+  const double n = j.R1 / j.R2;
+  const double whole = std::round(n);
+  if (whole >= 1.0 && whole <= 16.0 && std::abs(n - whole) < 1e-12 * n) {
+    double e1 = 1.0, base = e2;
+    for (int k = static_cast<int>(whole); k > 0; k >>= 1, base *= base)
+      if (k & 1) e1 *= base;
+    return {e1, e2};
+  }
+  return {std::exp(-j.R1 / mu), e2};
 }
 
-double jwl_dG_dmu(const Jwl& j, double mu) {
+double jwl_G(const Jwl& j, double mu, const JwlExp& x) {
+  return j.A * (1.0 - j.omega * mu / j.R1) * x.e1 + j.B * (1.0 - j.omega * mu / j.R2) * x.e2 +
+         j.omega * mu * j.E0;
+}
+
+double jwl_dG_dmu(const Jwl& j, double mu, const JwlExp& x) {
   const double w = j.omega;
-  return j.A * (j.R1 / (mu * mu) - w / mu - w / j.R1) * std::exp(-j.R1 / mu) +
-         j.B * (j.R2 / (mu * mu) - w / mu - w / j.R2) * std::exp(-j.R2 / mu) + w * j.E0;
+  return j.A * (j.R1 / (mu * mu) - w / mu - w / j.R1) * x.e1 +
+         j.B * (j.R2 / (mu * mu) - w / mu - w / j.R2) * x.e2 + w * j.E0;
+}
+
+}  // namespace
+
+double jwl_G(const Jwl& j, double mu) { return jwl_G(j, mu, jwl_exponentials(j, mu)); }
+
+double jwl_dG_dmu(const Jwl& j, double mu) {
+  return jwl_dG_dmu(j, mu, jwl_exponentials(j, mu));
 }
 
 // Q = mu_L (mu_L G' + k G): its root is where G_L of Eq. A.16 meets G with equal slope.
@@ -182,9 +212,13 @@ EosTerms terms(const MieGruneisen& m, double rho) {
 
 EosTerms terms(const Jwl& j, double rho) {
   const double mu = rho / j.rho0;
-  const GTerm g = j.correction != LowDensityCorrection::none && mu < j.mu_L
-                      ? low_density_G(j, mu)
-                      : GTerm{jwl_G(j, mu), jwl_dG_dmu(j, mu)};
+  GTerm g;
+  if (j.correction != LowDensityCorrection::none && mu < j.mu_L) {
+    g = low_density_G(j, mu);
+  } else {
+    const JwlExp x = jwl_exponentials(j, mu);
+    g = {jwl_G(j, mu, x), jwl_dG_dmu(j, mu, x)};
+  }
   const KTerm k = jwl_K(j, rho);
   return {g.G, g.dG_dmu / j.rho0, k.K, k.dK_drho};
 }
