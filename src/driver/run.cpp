@@ -111,6 +111,61 @@ double relative(double now, double then, double scale) {
   return scale > 0 ? std::abs(now - then) / scale : 0.0;
 }
 
+// Conservation drift over the run: mass relative to itself, momentum to the flyer's,
+// energy to the kinetic energy brought in (the pellet's rest energy is not a scale).
+struct Drift {
+  double mass, momentum, energy;
+};
+
+// The reaction's figures in summary.json; null for an inert pellet, which has none.
+void set_reaction_figures(io::Json& s, const RunConfig& cfg, const std::optional<Reaction>& reaction) {
+  if (!reaction) {
+    for (const char* key : {"max_F", "detonated", "L_run_mm", "t_det_us", "f_d"}) s.set(key, nullptr);
+    return;
+  }
+  s.set("max_F", reaction->max_F());
+  s.set("detonated", reaction->detonated());
+  s.set("L_run_mm", reaction->detonated() ? io::Json(reaction->L_run()) : io::Json());
+  s.set("t_det_us", reaction->detonated() ? io::Json(reaction->t_det()) : io::Json());
+  s.set("f_d", reaction->f_d());
+  io::Json rx(io::Json::Object{});
+  rx.set("F0max", cfg.reaction.F0max);
+  rx.set("substeps_max", static_cast<long>(cfg.reaction.substeps_max));
+  const auto& st = reaction->substeps();
+  rx.set("substeps.max", st.max, true);
+  rx.set("substeps.mean", st.mean(), true);
+  rx.set("substeps.mean_of_step_max", st.mean_step_max(), true);
+  s.set("reaction", std::move(rx));
+}
+
+// summary.json of DESIGN.md's run directory.
+io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOutcome& outcome,
+                      double t, std::size_t particles, double particles_mean,
+                      const std::optional<Reaction>& reaction, const Drift& drift) {
+  io::Json s(io::Json::Object{});
+  s.set("deck", deck_echo(deck));
+  s.set("wall_s", outcome.wall_s);
+  s.set("steps", outcome.steps);
+  s.set("t_end_us", t);
+  io::Json parts(io::Json::Object{});
+  parts.set("initial", particles);
+  parts.set("final", particles);
+  parts.set("max", particles);
+  parts.set("time_mean", particles_mean);
+  s.set("particles", std::move(parts));
+  s.set("particle_steps_per_s", outcome.wall_s > 0 ? static_cast<double>(outcome.steps) *
+                                                         static_cast<double>(particles) / outcome.wall_s
+                                                   : 0.0);
+  set_reaction_figures(s, cfg, reaction);
+  io::Json d(io::Json::Object{});
+  d.set("mass", drift.mass);
+  d.set("momentum", drift.momentum);
+  d.set("energy", drift.energy);
+  s.set("drift", std::move(d));
+  s.set("exit", outcome.exit);
+  return s;
+}
+
 }  // namespace
 
 RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out) {
@@ -210,53 +265,15 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   if (outcome.exit_code != 0) dir.log("FAILED: " + outcome.exit);
 
   const Totals end = totals(p);
-  io::Json s(io::Json::Object{});
-  s.set("deck", deck_echo(deck));
-  s.set("wall_s", outcome.wall_s);
-  s.set("steps", outcome.steps);
-  s.set("t_end_us", t);
-  io::Json parts(io::Json::Object{});
-  parts.set("initial", p.n_real);
-  parts.set("final", p.n_real);
-  parts.set("max", p.n_real);
-  parts.set("time_mean", t > 0 ? particle_time / t : static_cast<double>(p.n_real));
-  s.set("particles", std::move(parts));
-  s.set("particle_steps_per_s",
-        outcome.wall_s > 0 ? static_cast<double>(outcome.steps) * p.n_real / outcome.wall_s : 0.0);
-  if (reaction) {
-    s.set("max_F", reaction->max_F());
-    s.set("detonated", reaction->detonated());
-    s.set("L_run_mm", reaction->detonated() ? io::Json(reaction->L_run()) : io::Json());
-    s.set("t_det_us", reaction->detonated() ? io::Json(reaction->t_det()) : io::Json());
-    s.set("f_d", reaction->f_d());
-    io::Json rx(io::Json::Object{});
-    rx.set("F0max", cfg.reaction.F0max);
-    rx.set("substeps_max", static_cast<long>(cfg.reaction.substeps_max));
-    const auto& st = reaction->substeps();
-    rx.set("substeps.max", st.max, true);
-    rx.set("substeps.mean", st.mean(), true);
-    rx.set("substeps.mean_of_step_max", st.mean_step_max(), true);
-    s.set("reaction", std::move(rx));
-  } else {
-    // An inert pellet has no reaction: the reaction figures are null, not zero.
-    s.set("max_F", nullptr);
-    s.set("detonated", nullptr);
-    s.set("L_run_mm", nullptr);
-    s.set("t_det_us", nullptr);
-    s.set("f_d", nullptr);
-  }
-  io::Json drift(io::Json::Object{});
-  drift.set("mass", relative(end.mass, start.mass, start.mass));
-  drift.set("momentum", relative(end.momentum, start.momentum, std::abs(start.momentum)));
-  // Relative to the kinetic energy brought in: the pellet's rest energy is not a scale.
-  drift.set("energy", relative(end.energy, start.energy, start.kinetic));
-  s.set("drift", std::move(drift));
-  s.set("exit", outcome.exit);
-  dir.write("summary.json", s.dump());
+  const Drift drift{relative(end.mass, start.mass, start.mass),
+                    relative(end.momentum, start.momentum, std::abs(start.momentum)),
+                    relative(end.energy, start.energy, start.kinetic)};
+  const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
+  dir.write("summary.json",
+            summary_json(deck, cfg, outcome, t, p.n_real, particles_mean, reaction, drift).dump());
   outcome.report = gauge_report(gauges, cfg.gauge_depths) + reaction_report(reaction) +
                    fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
-                               relative(end.momentum, start.momentum, std::abs(start.momentum)),
-                               relative(end.energy, start.energy, start.kinetic));
+                               drift.momentum, drift.energy);
   dir.write("gauges.csv", gauges.csv());
   if (reaction) dir.write("gauges_F.csv", gauges.csv_F());
   dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
