@@ -267,8 +267,12 @@ TEST(FilterPostShock, RemovesRingingAndKeepsTheFront) {
   }
   const GaugeTable f = filter_post_shock(t, 0.004 + 1e-9, 1.0);
   for (std::size_t k = 0; k < t.t.size(); ++k) {
-    if (t.t[k] > 0.1 + 0.0021 && t.t[k] < 0.29) EXPECT_NEAR(f.P[0][k], 10.0, 0.03) << t.t[k];
-    if (t.t[k] <= 0.102) EXPECT_EQ(f.P[0][k], t.P[0][k]);
+    if (t.t[k] > 0.1 + 0.0021 && t.t[k] < 0.29) {
+      EXPECT_NEAR(f.P[0][k], 10.0, 0.03) << t.t[k];
+    }
+    if (t.t[k] <= 0.102) {
+      EXPECT_EQ(f.P[0][k], t.P[0][k]);
+    }
   }
   EXPECT_NEAR(arrival_time(f.t, f.P[0], 5.0), arrival_time(t.t, t.P[0], 5.0), 1e-15);
 }
