@@ -16,7 +16,14 @@ void ensure_petsc() {
   MPI_Initialized(&mpi_ready);
   if (!mpi_ready) MPI_Init(nullptr, nullptr);
   if (PetscInitializeNoArguments() != 0) throw std::runtime_error("PETSc failed to initialise");
-  std::atexit([] { PetscFinalize(); });
+  // PETSc first, then MPI if this started it (BUILD-NOTES.md's order).
+  static const bool owns_mpi = !mpi_ready;
+  std::atexit([] {
+    PetscFinalize();
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (owns_mpi && !finalized) MPI_Finalize();
+  });
 }
 
 std::vector<double> solve_laplacian_1d(const std::vector<double>& b, double rtol) {

@@ -5,6 +5,8 @@
 #include <p4est_extended.h>
 #include <sc.h>
 
+#include <cstdlib>
+
 namespace ignis::grid {
 namespace {
 
@@ -16,6 +18,14 @@ void ensure_initialised() {
   if (!mpi_ready) MPI_Init(nullptr, nullptr);
   sc_init(MPI_COMM_WORLD, 0, 0, nullptr, SC_LP_ERROR);
   p4est_init(nullptr, SC_LP_ERROR);
+  // Finalise in BUILD-NOTES.md's order at exit: sc, then MPI if this started it.
+  static const bool owns_mpi = !mpi_ready;
+  std::atexit([] {
+    sc_finalize();
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (owns_mpi && !finalized) MPI_Finalize();
+  });
   done = true;
 }
 

@@ -1,9 +1,16 @@
 include(GoogleTest)
 
+set(IGNIS_TEST_ENV "")
+if(IGNIS_SANITIZE)
+  # MPI's runtime leaks at initialisation; the suppressions name only those libraries.
+  set(IGNIS_TEST_ENV "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan.supp")
+endif()
+
 function(ignis_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "${IGNIS_TEST_ENV}")
 endfunction()
 
 ignis_test(kernel_test ignis_particles)
