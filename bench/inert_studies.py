@@ -29,7 +29,7 @@ IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
 OUT = os.path.join(ROOT, "bench", "out")
 DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
 REFERENCES = {
-    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7_c400", 2.7)}, 0),
+    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7", 2.7)}, 0),
     "sph": ({50: ("ref_d50_r1280_sad01", 2.2), 25: ("ref_d25_r640_sad01", 2.7)}, 2),
 }
 REF_KIND = "lagrangian"
