@@ -71,17 +71,23 @@ double power_reusing(double x, double p, double q, double xq) {
 RateTerms burn_rate_terms(const IgnitionGrowth& ig, double mu, double P, double F) {
   RateTerms t;
   const double unburnt = 1.0 - F;
-  const double u_b = power(unburnt, ig.b);
-  if (ignition_active(ig, mu, F)) t.ignition = ig.I * u_b * power(mu - 1.0 - ig.a, ig.X);
+  if (ignition_active(ig, mu, F))
+    t.ignition = ig.I * power(unburnt, ig.b) * power(mu - 1.0 - ig.a, ig.X);
   const bool grow1 = P > 0.0 && F > 0.0 && F < ig.F1max;
   const bool grow2 = P > 0.0 && F > ig.F2min && F < 1.0;
   if (!grow1 && !grow2) return t;
-  const double F_d = power(F, ig.d);
-  if (grow1)
-    t.growth1 = ig.G1 * power_reusing(unburnt, ig.c, ig.b, u_b) * F_d * power(P, ig.y);
-  if (grow2)
-    t.growth2 = ig.G2 * power_reusing(unburnt, ig.e, ig.b, u_b) *
-                power_reusing(F, ig.g, ig.d, F_d) * power(P, ig.z);
+  // (1-F)^c F^d: with c = d (Table 2.2: all 0.667) one power of F (1 - F) serves both
+  // growth terms.
+  double w1 = 0, w2 = 0;
+  if (ig.c == ig.d && ig.e == ig.g && ig.c == ig.e) {
+    w1 = w2 = power(F * unburnt, ig.c);
+  } else {
+    const double F_d = power(F, ig.d);
+    w1 = power_reusing(unburnt, ig.c, ig.b, power(unburnt, ig.b)) * F_d;
+    w2 = power(unburnt, ig.e) * power_reusing(F, ig.g, ig.d, F_d);
+  }
+  if (grow1) t.growth1 = ig.G1 * w1 * power(P, ig.y);
+  if (grow2) t.growth2 = ig.G2 * w2 * power(P, ig.z);
   return t;
 }
 
