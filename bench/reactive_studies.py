@@ -4,6 +4,7 @@
   bench/reactive_studies.py critical [RES...]   # critical velocity, d = 12.5 ... 200 um
   bench/reactive_studies.py fd                  # f_d against v_f, d = 50 um, d/dx = 10 ... 160
   bench/reactive_studies.py f0max               # d = 25 um, F0max = 0.12, 0.13, 0.14
+  bench/reactive_studies.py f0max_thin          # d = 12.5 um, F0max = 0.19, 0.20, 0.21
   bench/reactive_studies.py substeps            # Fig. 4.1: d = 100 um, 1.7 km/s, d/dx = 80
   bench/reactive_studies.py cost                # reactive over inert wall time
   bench/reactive_studies.py stability           # 12.5 um at 3.3 km/s, 200 um at 1.8 km/s
@@ -112,6 +113,16 @@ def f0max():
     fd_table(rows)
 
 
+def f0max_thin():
+    """Section 5.2.2: d = 12.5 um, F0max = 0.19, 0.20, 0.21, d/dx = 40."""
+    rows = {}
+    for F0 in (0.19, 0.20, 0.21):
+        rows[f"F0max {F0}, d/dx 40"], _ = vary(
+            f"f0max_d12.5/F{F0}_r40", ["flyer.thickness_um=12.5", "resolution.d_over_dx=40",
+                                       f"reaction.F0max={F0}"], 2.5, 3.3, 0.2)
+    fd_table(rows)
+
+
 def run(name, sets):
     out = os.path.join(OUT, name)
     subprocess.run([IGNIS, "run", DECK, "--out", out, *sets_args(sets)], check=True,
@@ -176,7 +187,8 @@ def stability():
 
 
 if __name__ == "__main__":
-    studies = {"critical": critical, "fd": fd, "f0max": f0max, "substeps": substeps,
+    studies = {"critical": critical, "fd": fd, "f0max": f0max, "f0max_thin": f0max_thin,
+               "substeps": substeps,
                "cost": cost, "stability": stability}
     if len(sys.argv) < 2 or sys.argv[1] not in studies:
         sys.exit(__doc__)
