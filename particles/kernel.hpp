@@ -26,16 +26,8 @@ struct Wendland {
     return C / h_pow_D(h) * t2 * t2 * (1.0 + 2.0 * v);
   }
 
-  // (dW/dr)/r, so that grad_a W_ab = r_ab * gradient_factor: no square root on the pair path.
+  // W and (dW/dr)/r of one pair, sharing the powers of 2 - v (the pair loop needs both);
   // d/dv [(2-v)^4 (1+2v)] = -10 v (2-v)^3.
-  static double gradient_factor(double r, double h) {
-    const double v = r / h;
-    if (v >= 2.0) return 0.0;
-    const double t = 2.0 - v;
-    return -10.0 * C * t * t * t / (h_pow_D(h) * h * h);
-  }
-
-  // W and (dW/dr)/r of one pair, sharing the powers of 2 - v (the pair loop needs both).
   struct ValueAndGradient {
     double W, F;
   };
@@ -47,6 +39,9 @@ struct Wendland {
     const double c = C / h_pow_D(h);
     return {c * t3 * t * (1.0 + 2.0 * v), -10.0 * c * t3 * inv_h * inv_h};
   }
+
+  // (dW/dr)/r alone, so that grad_a W_ab = r_ab * gradient_factor: no square root needed.
+  static double gradient_factor(double r, double h) { return value_and_gradient(r, h).F; }
 };
 
 }  // namespace ignis::sph

@@ -26,7 +26,6 @@ struct StepWorkspace {
   std::vector<double> e_start, conduction_start, heating;
   PairList pairs_start;
   std::vector<Vec<D>> g_start;
-  bool sorted_this_step = false;
 };
 
 // Pairs, the materials' P and c (`derive` throws on an unphysical state), and the rates.
@@ -59,8 +58,8 @@ template <int D, class Derive>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm, double dt,
              Derive&& derive) {
   if constexpr (D == 1) {
-    w.sorted_this_step = sort_along_x(p);
-    if (w.sorted_this_step) evaluate(p, w, prm, derive);
+    // A re-sort invalidates the stored rates' particle order: evaluate them again.
+    if (sort_along_x(p)) evaluate(p, w, prm, derive);
   }
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;

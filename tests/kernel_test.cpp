@@ -35,6 +35,9 @@ void check_gradient(double h) {
     const double analytic = Wendland<D>::gradient_factor(r, h) * r;
     // Central differences: error ~ dr^2 W''' ~ 1e-12 relative, plus round-off ~1e-10/1e-6.
     EXPECT_NEAR(analytic, fd, 1e-7 * std::abs(fd) + 1e-9) << "D = " << D << ", v = " << v;
+    // The pair loop takes W from value_and_gradient: the same W to round-off.
+    EXPECT_NEAR(Wendland<D>::value_and_gradient(r, h).W, Wendland<D>::value(r, h),
+                1e-14 * Wendland<D>::value(0.0, h));
   }
   EXPECT_EQ(Wendland<D>::value(2.0 * h, h), 0.0);
   EXPECT_EQ(Wendland<D>::gradient_factor(2.0 * h, h), 0.0);
