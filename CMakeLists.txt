@@ -28,15 +28,22 @@ include(cmake/Dependencies.cmake)
 # particles/: the SPH discretisation, header-only templates on the dimension.
 add_library(ignis_particles INTERFACE)
 target_include_directories(ignis_particles INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ignis_particles INTERFACE Eigen3::Eigen)
+target_link_libraries(ignis_particles INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # src/materials: pure functions of state.
 add_library(ignis_materials STATIC
   src/materials/eos.cpp
   src/materials/hugoniot.cpp
   src/materials/ignition_growth.cpp
-  src/materials/detonation.cpp)
+  src/materials/detonation.cpp
+  src/materials/strength.cpp)
 target_include_directories(ignis_materials PUBLIC ${PROJECT_SOURCE_DIR})
+
+# src/verification: exact solutions the tests and benchmarks compare against.
+add_library(ignis_verification STATIC
+  src/verification/riemann.cpp
+  src/verification/sedov.cpp)
+target_include_directories(ignis_verification PUBLIC ${PROJECT_SOURCE_DIR})
 
 # grid/ and coupling/: p4est and PETSc live only here.
 add_library(ignis_grid STATIC grid/forest.cpp)

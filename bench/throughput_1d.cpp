@@ -1,5 +1,5 @@
 // Particle-steps per second per core of the 1D flyer scene (one thread), with the pieces of a
-// step measured apart: pairs, materials, rates, and the whole step.
+// step measured apart: neighbour lists, materials, rates, and the whole step.
 #include <benchmark/benchmark.h>
 
 #include "particles/time_step.hpp"
@@ -13,7 +13,7 @@ using namespace ignis;
 
 struct Setup {
   RunConfig cfg;
-  FlyerScene scene;
+  FlyerScene<1> scene;
   sph::StepWorkspace<1> work;
 };
 
@@ -23,13 +23,14 @@ Setup make_setup(double d_over_dx) {
   const std::string text = "[flyer]\nthickness_um = 50\nvelocity_km_s = 2.2\n[pellet]\nlength_mm = 4\n";
   const auto deck = deck::Deck::parse(text, "bench", {"resolution.d_over_dx=" + std::to_string(d_over_dx)});
   Setup s{make_config(deck), {}, {}};
-  s.scene = make_flyer_scene(s.cfg);
+  s.scene = make_flyer_scene<1>(s.cfg);
   auto& p = s.scene.particles;
   for (std::size_t a = 0; a < p.size(); ++a) p.alpha[a] = p.lambda[a] = 0.0;
   auto derive = [&s](sph::ParticleSet<1>& q) { s.scene.materials.derive(q); };
-  sph::evaluate(p, s.work, s.cfg.sph, derive);
+  sph::sort_and_evaluate(p, s.work, s.cfg.sph, s.scene.boundaries, derive);
   for (int k = 0; k < 200; ++k)
-    sph::advance(p, s.work, s.cfg.sph, sph::stable_dt(p, s.work.rates, s.cfg.cfl), derive);
+    sph::advance(p, s.work, s.cfg.sph, s.scene.boundaries, sph::stable_dt(p, s.work.rates, s.cfg.cfl),
+                 derive);
   return s;
 }
 
@@ -38,19 +39,19 @@ void BM_Step(benchmark::State& st) {
   auto& p = s.scene.particles;
   auto derive = [&s](sph::ParticleSet<1>& q) { s.scene.materials.derive(q); };
   const double dt = sph::stable_dt(p, s.work.rates, s.cfg.cfl);
-  for (auto _ : st) sph::advance(p, s.work, s.cfg.sph, dt, derive);
+  for (auto _ : st) sph::advance(p, s.work, s.cfg.sph, s.scene.boundaries, dt, derive);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(p.size()));
   st.counters["particles"] = static_cast<double>(p.size());
-  st.counters["pairs_per_particle"] = static_cast<double>(s.work.pairs.size()) / p.size();
+  st.counters["neighbours"] = s.work.neighbours.mean();
 }
 BENCHMARK(BM_Step)->Arg(40)->Arg(160)->Unit(benchmark::kMicrosecond);
 
-void BM_Pairs(benchmark::State& st) {
+void BM_Neighbours(benchmark::State& st) {
   Setup s = make_setup(40);
-  for (auto _ : st) sph::build_pairs(s.scene.particles, s.work.pairs);
+  for (auto _ : st) sph::build_neighbours(s.scene.particles, s.work.search, s.work.neighbours);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(s.scene.particles.size()));
 }
-BENCHMARK(BM_Pairs)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Neighbours)->Unit(benchmark::kMicrosecond);
 
 void BM_Materials(benchmark::State& st) {
   Setup s = make_setup(40);
@@ -62,7 +63,7 @@ BENCHMARK(BM_Materials)->Unit(benchmark::kMicrosecond);
 void BM_Rates(benchmark::State& st) {
   Setup s = make_setup(40);
   for (auto _ : st)
-    sph::compute_rates(s.scene.particles, s.work.pairs, s.cfg.sph, s.work.rates);
+    sph::compute_rates(s.scene.particles, s.work.neighbours, s.cfg.sph, s.work.rates);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(s.scene.particles.size()));
 }
 BENCHMARK(BM_Rates)->Unit(benchmark::kMicrosecond);

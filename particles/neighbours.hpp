@@ -1,7 +1,20 @@
-// Neighbour search: a half list of interacting pairs (i < j, |x_i - x_j| < 2 h_ij).
+// Neighbour search: for every real particle, the particles b (real or ghost) with
+// |x_a - x_b| < 2 h_ab = h_a + h_b, as a compressed full list.
+//
+// Particles are binned by smoothing length into levels a factor 2 apart, each with its own
+// cell grid of cell size 2 h_max(level). A particle queries each level with the radius
+// h_a + h_max(level), so a small particle beside large ones searches no more space than it
+// must: the search stays fast when h varies across the domain (it will with adaptive
+// resolution). Each particle's list is built by that particle alone, in a fixed order
+// (level, cell, particle), so the lists and every sum over them are independent of the
+// number of threads.
 #pragma once
+#include <Eigen/Core>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -9,53 +22,213 @@
 
 namespace ignis::sph {
 
-struct PairList {
-  std::vector<std::uint32_t> i, j;
-  void clear() { i.clear(); j.clear(); }
-  std::size_t size() const { return i.size(); }
+struct NeighbourList {
+  std::vector<std::uint32_t> offset;  // entries of real particle a: [offset[a], offset[a+1])
+  std::vector<std::uint32_t> index;   // the neighbour b of each entry
+  std::size_t particles() const { return offset.empty() ? 0 : offset.size() - 1; }
+  std::size_t entries() const { return index.size(); }
+  double mean() const {
+    return particles() ? static_cast<double>(entries()) / static_cast<double>(particles()) : 0.0;
+  }
 };
 
-// 1D particles stay sorted by x; XSPH or a violent impact may swap neighbours, so the order
-// is checked every step and restored by a stable sort only when broken.
-inline bool sort_along_x(ParticleSet<1>& p) {
-  const std::size_t n = p.size();
-  bool sorted = true;
-  for (std::size_t a = 1; a < n && sorted; ++a) sorted = p.x[a - 1][0] <= p.x[a][0];
-  if (sorted) return false;
-  std::vector<std::uint32_t> perm(n);
-  std::iota(perm.begin(), perm.end(), 0u);
-  std::stable_sort(perm.begin(), perm.end(),
-                   [&p](std::uint32_t a, std::uint32_t b) { return p.x[a][0] < p.x[b][0]; });
-  p.permute(perm);
-  return true;
+template <int D>
+struct CellLevel {
+  double h_max = 0, cell = 0;
+  Eigen::Array<long, D, 1> dims;
+  std::vector<std::uint32_t> start;   // per cell, into `members`; size cells + 1
+  std::vector<std::uint32_t> members; // particle indices grouped by cell
+};
+
+// The search's reusable storage: the cell levels and the fixed-stride scratch lists.
+template <int D>
+struct NeighbourSearch {
+  std::vector<CellLevel<D>> levels;
+  std::vector<int> level_of;
+  Vec<D> lo, hi;
+  std::size_t capacity = 16 * (1 << D);  // entries per particle in the scratch
+  std::vector<std::uint32_t> scratch, count;
+};
+
+namespace detail {
+
+template <int D>
+long cell_coord(double x, double lo, double cell, long dim) {
+  return std::clamp(static_cast<long>(std::floor((x - lo) / cell)), 0L, dim - 1);
 }
 
-// Sweep over x-sorted particles: j runs ahead of i while it can still be within 2 h_max.
-inline void build_pairs(const ParticleSet<1>& p, PairList& pairs) {
-  pairs.clear();
+// Bins the particles of each level into its cells (a counting sort, stable in index order).
+template <int D>
+void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   const std::size_t n = p.size();
-  const double h_max = n ? *std::max_element(p.h.begin(), p.h.end()) : 0.0;
-  const double reach = 2.0 * h_max;
+  s.lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
+  s.hi = -s.lo;
+  double h_min = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < n; ++a) {
-    const double xa = p.x[a][0];
-    for (std::size_t b = a + 1; b < n && p.x[b][0] - xa < reach; ++b) {
-      const double hab = 0.5 * (p.h[a] + p.h[b]);
-      if (p.x[b][0] - xa < 2.0 * hab) {
-        pairs.i.push_back(static_cast<std::uint32_t>(a));
-        pairs.j.push_back(static_cast<std::uint32_t>(b));
+    s.lo = s.lo.cwiseMin(p.x[a]);
+    s.hi = s.hi.cwiseMax(p.x[a]);
+    h_min = std::min(h_min, p.h[a]);
+  }
+  constexpr int max_levels = 8;
+  s.level_of.resize(n);
+  std::array<std::size_t, max_levels> members{};
+  std::array<double, max_levels> h_max{};
+  int n_levels = 1;
+  for (std::size_t a = 0; a < n; ++a) {
+    const int l = std::min(max_levels - 1, static_cast<int>(std::floor(std::log2(p.h[a] / h_min))));
+    s.level_of[a] = l;
+    ++members[l];
+    h_max[l] = std::max(h_max[l], p.h[a]);
+    n_levels = std::max(n_levels, l + 1);
+  }
+  s.levels.resize(n_levels);
+  for (int l = 0; l < n_levels; ++l) {
+    auto& L = s.levels[l];
+    L.h_max = h_max[l];
+    // A cell of 2 h_max, coarsened where the level is sparse in a large box (particles
+    // flying apart) so that empty cells never outnumber the particles by much.
+    L.cell = members[l] ? 2.0 * h_max[l] : 1.0;
+    const Vec<D> extent = s.hi - s.lo;
+    for (;;) {
+      double cells = 1;
+      for (int k = 0; k < D; ++k) {
+        L.dims[k] = std::max(1L, static_cast<long>(std::ceil(extent[k] / L.cell)) + 1);
+        cells *= static_cast<double>(L.dims[k]);
       }
+      if (cells <= 8.0 * static_cast<double>(members[l]) + 64.0) break;
+      L.cell *= 1.5;
     }
+    long cells = 1;
+    for (int k = 0; k < D; ++k) cells *= L.dims[k];
+    L.start.assign(static_cast<std::size_t>(cells) + 1, 0);
+    L.members.resize(members[l]);
+  }
+  std::vector<std::uint32_t> cell_of(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    auto& L = s.levels[s.level_of[a]];
+    long c = 0;
+    for (int k = D - 1; k >= 0; --k) c = c * L.dims[k] + cell_coord<D>(p.x[a][k], s.lo[k], L.cell, L.dims[k]);
+    cell_of[a] = static_cast<std::uint32_t>(c);
+    ++L.start[c + 1];
+  }
+  for (auto& L : s.levels) std::partial_sum(L.start.begin(), L.start.end(), L.start.begin());
+  std::vector<std::vector<std::uint32_t>> cursor(s.levels.size());
+  for (std::size_t l = 0; l < s.levels.size(); ++l)
+    cursor[l].assign(s.levels[l].start.begin(), s.levels[l].start.end() - 1);
+  for (std::size_t a = 0; a < n; ++a) {
+    const int l = s.level_of[a];
+    s.levels[l].members[cursor[l][cell_of[a]]++] = static_cast<std::uint32_t>(a);
   }
 }
 
-// The particles within 2 h_max of a point, in an x-sorted set (for gauges).
-inline std::pair<std::size_t, std::size_t> range_near(const ParticleSet<1>& p, double x,
-                                                      double reach) {
-  auto lo = std::lower_bound(p.x.begin(), p.x.end(), x - reach,
-                             [](const Vec<1>& a, double v) { return a[0] < v; });
-  auto hi = std::upper_bound(lo, p.x.end(), x + reach,
-                             [](double v, const Vec<1>& a) { return v < a[0]; });
-  return {static_cast<std::size_t>(lo - p.x.begin()), static_cast<std::size_t>(hi - p.x.begin())};
+// Appends to out[0..cap) the neighbours of real particle a; returns how many there are
+// (possibly more than cap, in which case only cap were stored).
+template <int D>
+std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s, std::size_t a,
+                            std::uint32_t* out, std::size_t cap) {
+  std::size_t found = 0;
+  const Vec<D> xa = p.x[a];
+  const double ha = p.h[a];
+  for (const auto& L : s.levels) {
+    if (L.members.empty()) continue;
+    const double R = ha + L.h_max;
+    Eigen::Array<long, D, 1> c0, c1;
+    for (int k = 0; k < D; ++k) {
+      c0[k] = detail::cell_coord<D>(xa[k] - R, s.lo[k], L.cell, L.dims[k]);
+      c1[k] = detail::cell_coord<D>(xa[k] + R, s.lo[k], L.cell, L.dims[k]);
+    }
+    auto scan_cell = [&](long c) {
+      for (std::uint32_t q = L.start[c]; q < L.start[c + 1]; ++q) {
+        const std::uint32_t b = L.members[q];
+        if (b == a) continue;
+        const double reach = ha + p.h[b];
+        if ((p.x[b] - xa).squaredNorm() < reach * reach) {
+          if (found < cap) out[found] = b;
+          ++found;
+        }
+      }
+    };
+    if constexpr (D == 1) {
+      for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(i);
+    } else if constexpr (D == 2) {
+      for (long j = c0[1]; j <= c1[1]; ++j)
+        for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(j * L.dims[0] + i);
+    } else {
+      for (long k = c0[2]; k <= c1[2]; ++k)
+        for (long j = c0[1]; j <= c1[1]; ++j)
+          for (long i = c0[0]; i <= c1[0]; ++i) scan_cell((k * L.dims[1] + j) * L.dims[0] + i);
+    }
+  }
+  return found;
+}
+
+}  // namespace detail
+
+// The full neighbour lists of the real particles of p (ghosts included as neighbours).
+template <int D>
+void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourList& nl) {
+  detail::bin_levels(p, s);
+  const std::size_t n = p.n_real;
+  s.count.assign(n, 0);
+  for (;;) {
+    s.scratch.resize(n * s.capacity);
+    std::size_t most = 0;
+#pragma omp parallel for schedule(static) reduction(max : most)
+    for (std::size_t a = 0; a < n; ++a) {
+      s.count[a] = static_cast<std::uint32_t>(
+          detail::find_neighbours(p, s, a, s.scratch.data() + a * s.capacity, s.capacity));
+      most = std::max<std::size_t>(most, s.count[a]);
+    }
+    if (most <= s.capacity) break;
+    s.capacity = most + most / 4 + 1;
+  }
+  nl.offset.resize(n + 1);
+  nl.offset[0] = 0;
+  for (std::size_t a = 0; a < n; ++a) nl.offset[a + 1] = nl.offset[a] + s.count[a];
+  nl.index.resize(nl.offset[n]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a)
+    std::copy_n(s.scratch.data() + a * s.capacity, s.count[a], nl.index.data() + nl.offset[a]);
+}
+
+// Bit-interleaved (Morton) key of integer cell coordinates, `bits` per axis.
+template <int D>
+std::uint64_t morton_key(const Eigen::Array<std::uint32_t, D, 1>& c, int bits) {
+  std::uint64_t key = 0;
+  for (int b = bits - 1; b >= 0; --b)
+    for (int k = D - 1; k >= 0; --k) key = (key << 1) | ((c[k] >> b) & 1u);
+  return key;
+}
+
+// Reorders the real particles (no ghosts present) along a Morton curve, so that neighbours
+// in space are near in memory. Ties keep their order: the result is deterministic.
+template <int D>
+void sort_along_curve(ParticleSet<D>& p) {
+  const std::size_t n = p.size();
+  if (n < 2) return;
+  constexpr int bits = D == 1 ? 63 : (D == 2 ? 31 : 21);
+  Vec<D> lo = p.x[0], hi = p.x[0];
+  for (const auto& x : p.x) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
+  const double scale = (std::ldexp(1.0, bits) - 1.0) / extent;
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    if constexpr (D == 1) {
+      key[a] = static_cast<std::uint64_t>((p.x[a][0] - lo[0]) * scale);
+    } else {
+      Eigen::Array<std::uint32_t, D, 1> c;
+      for (int k = 0; k < D; ++k) c[k] = static_cast<std::uint32_t>((p.x[a][k] - lo[k]) * scale);
+      key[a] = morton_key<D>(c, bits);
+    }
+  }
+  std::vector<std::uint32_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::stable_sort(perm.begin(), perm.end(),
+                   [&key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  p.permute(perm);
 }
 
 }  // namespace ignis::sph

@@ -1,13 +1,18 @@
-// The SPH equations of motion (Eqs. 2.23-2.26) over a half pair list.
+// The SPH equations of motion (Eqs. 2.23-2.26) over the full neighbour lists.
+//
+// Each real particle gathers its own sums, so the loop is threaded without races and its
+// results do not depend on the number of threads. Every pair term is computed from
+// symmetric pair means (a + b is exact in either order), so the entries of a and b for one
+// pair are exact negatives: mass, momentum and energy are conserved to round-off.
 //
 // Choices where the report is silent or needs care (docs/physics.md):
-// - alpha_ab, lambda_ab, c_ab and rho_ab are pair means, so every pair term is antisymmetric
-//   and mass, momentum and energy are conserved to round-off by the rates.
+// - alpha_ab, lambda_ab, c_ab and rho_ab are pair means.
 // - conductivity uses m_b / rho_ab (Price 2008) and the diffusive sign; Eq. 2.26 as printed
 //   would conduct heat from cold to hot.
 // - across a material interface there is contact, not cohesion: pressures enter the pair
-//   force as max(P, 0) when `contact_no_tension`, and neither conductivity, XSPH nor the
-//   Laplacian of e couple two materials.
+//   force as max(P, 0) and no deviatoric stress is transmitted (frictionless contact) when
+//   `contact_no_tension`; neither conductivity, XSPH, the Laplacian of e nor the velocity
+//   gradient couple two materials.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -16,8 +21,15 @@
 #include "particles/kernel.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
+#include "particles/strength.hpp"
 
 namespace ignis::sph {
+
+struct TensileCorrection {
+  bool enabled = false;  // the report leaves it off
+  double epsilon = 0.3, exponent = 4;
+  double h_over_dx = 1.5;  // the reference spacing of f = W(r) / W(dx)
+};
 
 struct SphParams {
   double xsph_chi = 0.5;
@@ -28,6 +40,8 @@ struct SphParams {
   // lower e; conductivity and its switch act on the thermal part e + F q instead, which is
   // e itself for inert material (empty: no reaction anywhere).
   std::vector<double> heat_of_reaction;
+  std::vector<StrengthParams> strength;  // per material; empty or inactive: no strength
+  TensileCorrection tensile;
 };
 
 // The energy that artificial conduction evens out (see SphParams::heat_of_reaction).
@@ -38,91 +52,126 @@ inline double thermal_energy(const ParticleSet<D>& p, const SphParams& prm, std:
   return p.e[a] + (m < prm.heat_of_reaction.size() ? p.F[a] * prm.heat_of_reaction[m] : 0.0);
 }
 
+inline const StrengthParams* strength_of(const SphParams& prm, int material) {
+  const auto m = static_cast<std::size_t>(material);
+  return m < prm.strength.size() && prm.strength[m].active() ? &prm.strength[m] : nullptr;
+}
+
+// The per-particle factors of the pair terms, for real and ghost particles.
 template <int D>
-void compute_rates(const ParticleSet<D>& p, const PairList& pairs, const SphParams& prm,
-                   Rates<D>& r) {
-  using K = Wendland<D>;
+void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r) {
   const std::size_t n = p.size();
-  r.resize(n, pairs.size());
+  const bool tensile = prm.tensile.enabled;
+  if (tensile) r.R_tensile.resize(n);
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    r.v_sig[a] = p.c[a];
-    r.P_over_rho2[a] = p.P[a] / (p.rho[a] * p.rho[a]);
+    const double inv_rho2 = 1.0 / (p.rho[a] * p.rho[a]);
+    r.P_over_rho2[a] = p.P[a] * inv_rho2;
     r.volume[a] = p.m[a] / p.rho[a];
     r.e_thermal[a] = thermal_energy(p, prm, a);
-  }
-  const double eps = prm.dissipation.epsilon;
-  const double chi = prm.xsph_chi;
-
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const std::uint32_t a = pairs.i[k], b = pairs.j[k];
-    const Vec<D> rab = p.x[a] - p.x[b];
-    const double r2 = rab.squaredNorm();
-    const double h_ab = 0.5 * (p.h[a] + p.h[b]);
-    const double dist = std::sqrt(r2);
-    const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
-    if (F == 0.0) continue;
-    const Vec<D> vab = p.v[a] - p.v[b];
-    const double vdotr = vab.dot(rab);
-    const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
-    const double inv_rho_ab = 1.0 / rho_ab;
-    const double c_ab = 0.5 * (p.c[a] + p.c[b]);
-    const bool same = p.material[a] == p.material[b];
-
-    double stress = r.P_over_rho2[a] + r.P_over_rho2[b];
-    if (!same && prm.contact_no_tension)
-      stress = std::max(r.P_over_rho2[a], 0.0) + std::max(r.P_over_rho2[b], 0.0);
-    const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr, r2,
-                                eps);
-    const double term = stress + Pi;
-    const Vec<D> g = -term * F * rab;
-    r.g[k] = g;
-    r.dv[a] += p.m[b] * g;
-    r.dv[b] -= p.m[a] * g;
-    const double vF = vdotr * F;
-    const double work = 0.5 * term * vF;
-    r.de[a] += p.m[b] * work;
-    r.de[b] += p.m[a] * work;
-    r.drho[a] += p.rho[a] * r.volume[b] * vF;
-    r.drho[b] += p.rho[b] * r.volume[a] * vF;
-
-    const double vsig = c_ab - 2.0 * vdotr / std::max(dist, 1e-300);
-    r.v_sig[a] = std::max(r.v_sig[a], vsig);
-    r.v_sig[b] = std::max(r.v_sig[b], vsig);
-
-    if (!same) continue;
-    const double de_ab = r.e_thermal[a] - r.e_thermal[b];
-    const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
-    if (lambda_ab > 0.0) {
-      const double cond = lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
-                          F * inv_rho_ab;
-      r.de_conduction[a] += p.m[b] * cond;
-      r.de_conduction[b] -= p.m[a] * cond;
+    if (p.has_strength()) r.S_over_rho2[a] = p.S[a] * inv_rho2;
+    if (tensile) {
+      Tensor<D> sigma = -r.P_over_rho2[a] * Tensor<D>::Identity();
+      if (p.has_strength()) sigma += r.S_over_rho2[a];
+      r.R_tensile[a] = artificial_stress<D>(sigma, prm.tensile.epsilon);
     }
-    const double lap = 2.0 * de_ab * F;
-    r.lap_e[a] += r.volume[b] * lap;
-    r.lap_e[b] -= r.volume[a] * lap;
-    if (chi > 0.0) {
-      const double w = chi * W * inv_rho_ab;
-      r.dx[a] -= p.m[b] * w * vab;
-      r.dx[b] += p.m[a] * w * vab;
-    }
-  }
-  for (std::size_t a = 0; a < n; ++a) {
-    r.dx[a] += p.v[a];
-    r.de[a] += r.de_conduction[a];
   }
 }
 
-// The heating rate of the pair forces g of `pairs` if the particles moved with velocities u:
-// de_i/dt = -1/2 sum_j m_j g_ij . (u_i - u_j), the same split as Eq. 2.26.
 template <int D>
-void add_work_rate(const PairList& pairs, const std::vector<Vec<D>>& g, const std::vector<double>& m,
-                   const std::vector<Vec<D>>& u, double scale, std::vector<double>& de) {
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const std::uint32_t a = pairs.i[k], b = pairs.j[k];
-    const double w = -0.5 * scale * g[k].dot(u[a] - u[b]);
-    de[a] += m[b] * w;
-    de[b] += m[a] * w;
+void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams& prm,
+                   Rates<D>& r) {
+  using K = Wendland<D>;
+  const std::size_t n = p.n_real;
+  const bool strength = p.has_strength();
+  r.resize(n, p.size(), nl.entries(), strength);
+  particle_factors(p, prm, r);
+  const double eps = prm.dissipation.epsilon;
+  const double chi = prm.xsph_chi;
+  const TensileCorrection& tc = prm.tensile;
+  const double v_ref = 1.0 / tc.h_over_dx;  // W(dx) at v = dx / h
+  const double inv_W_ref = 1.0 / ((2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) *
+                                  (1.0 + 2.0 * v_ref) * K::C);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec<D> dv = Vec<D>::Zero(), xsph = Vec<D>::Zero();
+    Tensor<D> grad_v = Tensor<D>::Zero();
+    double drho = 0, work = 0, cond = 0, lap = 0, v_sig = p.c[a];
+    const StrengthParams* str = strength ? strength_of(prm, p.material[a]) : nullptr;
+    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const std::uint32_t b = nl.index[k];
+      const Vec<D> rab = p.x[a] - p.x[b];
+      const double r2 = rab.squaredNorm();
+      const double h_ab = 0.5 * (p.h[a] + p.h[b]);
+      const double dist = std::sqrt(r2);
+      const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
+      const Vec<D> vab = p.v[a] - p.v[b];
+      const double vdotr = vab.dot(rab);
+      const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
+      const double c_ab = 0.5 * (p.c[a] + p.c[b]);
+      const bool same = p.material[a] == p.material[b];
+      const bool coupled = same || !prm.contact_no_tension;
+
+      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr,
+                                  r2, eps);
+      const double pressure = coupled ? r.P_over_rho2[a] + r.P_over_rho2[b]
+                                      : std::max(r.P_over_rho2[a], 0.0) +
+                                            std::max(r.P_over_rho2[b], 0.0);
+      Vec<D> g = -(pressure + Pi) * F * rab;
+      if (strength && coupled) g += F * ((r.S_over_rho2[a] + r.S_over_rho2[b]) * rab);
+      if (tc.enabled && same) {
+        const double f = W * K::h_pow_D(h_ab) * inv_W_ref;
+        g += (F * std::pow(f, tc.exponent)) * ((r.R_tensile[a] + r.R_tensile[b]) * rab);
+      }
+      r.g[k] = g;
+      dv += p.m[b] * g;
+      work -= 0.5 * p.m[b] * vab.dot(g);
+      const double vF = vdotr * F;
+      drho += r.volume[b] * vF;
+      v_sig = std::max(v_sig, c_ab - 2.0 * vdotr / std::max(dist, 1e-300));
+
+      if (!same) continue;
+      const double de_ab = r.e_thermal[a] - r.e_thermal[b];
+      const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
+      if (lambda_ab > 0.0)
+        cond += p.m[b] * lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
+                F / rho_ab;
+      lap += r.volume[b] * 2.0 * de_ab * F;
+      if (chi > 0.0) xsph -= (p.m[b] * chi * W / rho_ab) * vab;
+      if (str) grad_v -= (r.volume[b] * F) * (vab * rab.transpose());
+    }
+    r.dv[a] = dv;
+    r.dx[a] = p.v[a] + xsph;
+    r.drho[a] = p.rho[a] * drho;
+    r.de_conduction[a] = cond;
+    r.de[a] = work + cond;
+    r.lap_e[a] = lap;
+    r.v_sig[a] = v_sig;
+    if (str) r.dS[a] = deviatoric_rate<D>(grad_v, p.S[a], str->G);
+  }
+}
+
+// The heating rate of pair forces g (entries of `nl`) if the particles moved with velocities
+// u of the real particles (ghosts see theirs through their image):
+// de_a/dt = -1/2 sum_b m_b g_ab . (u_a - u_b), the split of Eq. 2.26.
+template <int D>
+void add_work_rate(const NeighbourList& nl, const std::vector<Vec<D>>& g,
+                   const std::vector<double>& m, const std::vector<Vec<D>>& u, std::size_t n_real,
+                   const std::vector<std::uint32_t>& origin,
+                   const std::vector<GhostImage<D>>& image, std::vector<double>& de) {
+  const std::size_t n = nl.particles();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double w = 0;
+    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const std::uint32_t b = nl.index[k];
+      const bool ghost = b >= n_real;
+      const std::uint32_t o = ghost ? origin[b - n_real] : b;  // ghosts are renewed per step
+      const Vec<D> ub = ghost ? Vec<D>(image[b - n_real].flip.cwiseProduct(u[o])) : u[b];
+      w -= 0.5 * m[o] * g[k].dot(u[a] - ub);
+    }
+    de[a] += w;
   }
 }
 
@@ -130,9 +179,10 @@ void add_work_rate(const PairList& pairs, const std::vector<Vec<D>>& g, const st
 template <int D>
 void switch_rates(const ParticleSet<D>& p, const Rates<D>& r, const DissipationParams& d,
                   std::vector<double>& dalpha, std::vector<double>& dlambda) {
-  const std::size_t n = p.size();
+  const std::size_t n = p.n_real;
   dalpha.resize(n);
   dlambda.resize(n);
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double tau = p.h[a] / (d.decay_C * r.v_sig[a]);
     const double compression = std::max(r.drho[a] / p.rho[a], 0.0);  // max(-div v, 0)

@@ -1,13 +1,16 @@
 // Second-order time integration: kick-drift-kick leapfrog with one force evaluation per step.
 //
 // The rates of the step's end are evaluated at the predicted state (x_{n+1}, and v, rho, e,
-// alpha, lambda advanced by a full step with the old rates); they close the step and open
+// alpha, lambda, S advanced by a full step with the old rates); they close the step and open
 // the next one. P and c therefore belong to that predicted state, O(dt^2) from the final one.
+// The energy is closed with the work of the forces of both ends at the time-centred
+// velocity, so that kinetic plus internal energy is conserved to round-off.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "particles/ghosts.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "particles/rates.hpp"
@@ -16,30 +19,54 @@ namespace ignis::sph {
 
 template <int D>
 struct StepWorkspace {
-  PairList pairs;
+  NeighbourSearch<D> search;
+  NeighbourList neighbours;
   Rates<D> rates;
   std::vector<double> dalpha, dlambda;
   std::vector<Vec<D>> v_half;
   std::vector<double> rho_half, e_half, alpha_half, lambda_half;
-  // The step's start: its velocities and energies, the pairs and forces that acted then.
+  std::vector<Tensor<D>> S_half;
+  // The step's start: its velocities and energies, the neighbours, ghosts and pair forces
+  // that acted then.
   std::vector<Vec<D>> v_start;
   std::vector<double> e_start, conduction_start, heating;
-  PairList pairs_start;
+  NeighbourList neighbours_start;
   std::vector<Vec<D>> g_start;
+  std::vector<std::uint32_t> origin_start;
+  std::vector<GhostImage<D>> image_start;
+  // Particles are reordered along the space-filling curve every `sort_interval` steps.
+  int sort_interval = 25, steps_since_sort = 0;
 };
 
-// Pairs, the materials' P and c (`derive` throws on an unphysical state), and the rates.
+// Ghosts, neighbours, the materials' P and c (`derive`, over the real particles; it throws
+// on an unphysical state), and the rates.
 template <int D, class Derive>
-void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm, Derive&& derive) {
-  build_pairs(p, w.pairs);
+void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
+              const Boundaries<D>& bc, Derive&& derive) {
+  p.drop_ghosts();
+  wrap_periodic(p, bc);
   derive(p);
-  compute_rates(p, w.pairs, prm, w.rates);
+  double h_max = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
+  make_ghosts(p, bc, 2.0 * h_max);
+  build_neighbours(p, w.search, w.neighbours);
+  compute_rates(p, w.neighbours, prm, w.rates);
   if (prm.dissipation.variable) {
     switch_rates(p, w.rates, prm.dissipation, w.dalpha, w.dlambda);
   } else {
-    w.dalpha.assign(p.size(), 0.0);
-    w.dlambda.assign(p.size(), 0.0);
+    w.dalpha.assign(p.n_real, 0.0);
+    w.dlambda.assign(p.n_real, 0.0);
   }
+}
+
+// Reorders the particles along the space-filling curve and evaluates the rates anew.
+template <int D, class Derive>
+void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
+                       const Boundaries<D>& bc, Derive&& derive) {
+  p.drop_ghosts();
+  sort_along_curve(p);
+  w.steps_since_sort = 0;
+  evaluate(p, w, prm, bc, derive);
 }
 
 // The CFL and force limits on the step at the state of the last evaluation.
@@ -54,23 +81,37 @@ double stable_dt(const ParticleSet<D>& p, const Rates<D>& r, double cfl) {
   return dt;
 }
 
+// S of particle a advanced by dt at rate dS, returned to the yield surface; the plastic
+// strain of the return is added to eps_p when `book` (the step's final update).
+template <int D>
+void update_deviator(ParticleSet<D>& p, std::size_t a, const Tensor<D>& from, const Tensor<D>& dS,
+                     double dt, const SphParams& prm, bool book) {
+  const StrengthParams* str = strength_of(prm, p.material[a]);
+  if (!str) return;
+  p.S[a] = from + dt * dS;
+  const double d_eps = radial_return<D>(p.S[a], str->flow_stress(p.eps_p[a]), str->G);
+  if (book) p.eps_p[a] += d_eps;
+}
+
 template <int D, class Derive>
-void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm, double dt,
-             Derive&& derive) {
-  if constexpr (D == 1) {
-    // A re-sort invalidates the stored rates' particle order: evaluate them again.
-    if (sort_along_x(p)) evaluate(p, w, prm, derive);
-  }
+void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
+             const Boundaries<D>& bc, double dt, Derive&& derive) {
+  if (++w.steps_since_sort >= w.sort_interval) sort_and_evaluate(p, w, prm, bc, derive);
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;
+  const bool strength = p.has_strength();
   const Rates<D>& r = w.rates;
-  w.v_start.assign(p.v.begin(), p.v.end());
-  w.e_start.assign(p.e.begin(), p.e.end());
+  w.v_start.assign(p.v.begin(), p.v.begin() + static_cast<long>(n));
+  w.e_start.assign(p.e.begin(), p.e.begin() + static_cast<long>(n));
   w.conduction_start = r.de_conduction;
-  std::swap(w.pairs_start, w.pairs);
+  std::swap(w.neighbours_start, w.neighbours);
   w.g_start.swap(w.rates.g);
+  w.origin_start = p.origin;
+  w.image_start = p.image;
   w.v_half.resize(n);
   for (auto* a : {&w.rho_half, &w.e_half, &w.alpha_half, &w.lambda_half}) a->resize(n);
+  if (strength) w.S_half.resize(n);
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     w.v_half[a] = p.v[a] + h * r.dv[a];
     w.rho_half[a] = p.rho[a] + h * r.drho[a];
@@ -83,20 +124,29 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm, doubl
     p.e[a] = w.e_half[a] + h * r.de[a];
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
     p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
+    if (strength && strength_of(prm, p.material[a])) {
+      w.S_half[a] = p.S[a] + h * r.dS[a];
+      update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, false);
+    }
   }
-  evaluate(p, w, prm, derive);
+  evaluate(p, w, prm, bc, derive);
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     p.v[a] = w.v_half[a] + h * r.dv[a];
     p.rho[a] = w.rho_half[a] + h * r.drho[a];
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
     p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
+    if (strength) update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, true);
     w.v_half[a] = 0.5 * (w.v_start[a] + p.v[a]);  // now the time-centred velocity
   }
-  w.heating.assign(p.size(), 0.0);
-  add_work_rate(w.pairs_start, w.g_start, p.m, w.v_half, 1.0, w.heating);
-  add_work_rate(w.pairs, r.g, p.m, w.v_half, 1.0, w.heating);
+  w.heating.assign(n, 0.0);
+  add_work_rate(w.neighbours_start, w.g_start, p.m, w.v_half, n, w.origin_start, w.image_start,
+                w.heating);
+  add_work_rate(w.neighbours, r.g, p.m, w.v_half, n, p.origin, p.image, w.heating);
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a)
     p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
+  refresh_ghosts(p);
 }
 
 }  // namespace ignis::sph

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace ignis {
 
 double F0max_preset(const std::string& preset, double d) {
@@ -13,6 +15,66 @@ double F0max_preset(const std::string& preset, double d) {
   return d < 0.01875 ? 0.21 : d < 0.0375 ? 0.13 : 0.08;
 }
 
+namespace {
+
+[[noreturn]] void bad(const deck::Deck& d, const std::string& key, const std::string& expected,
+                      const std::string& got) {
+  throw deck::DeckError(fmt::format("{}: key '{}': expected {}, got {}", d.source(), key,
+                                    expected, got));
+}
+
+// The transverse geometry of 2D and 3D scenes, and the keys that only they may set.
+void read_geometry(const deck::Deck& d, FlyerSceneConfig& s) {
+  const std::string& kind = d.string("scene.kind");
+  s.dimension = kind == "flyer_1d" ? 1 : kind == "flyer_2d" ? 2 : 3;
+  s.periodic = d.string("domain.transverse") == "periodic";
+  s.flyer_strength = d.string("flyer.strength") == "kapton_dupont";
+  const std::string& sym = d.string("domain.symmetry");
+  if (s.dimension == 1) {
+    for (const char* key : {"flyer.width_um", "flyer.radius_um", "pellet.width_mm"})
+      if (d.has(key)) bad(d, key, "no value in a 1D scene (scene.kind = flyer_1d)", "a value");
+    if (sym != "auto" && sym != "full") bad(d, "domain.symmetry", "auto or full in 1D", sym);
+    if (s.periodic) bad(d, "domain.transverse", "free in 1D (it has no transverse direction)", "periodic");
+    return;
+  }
+  if (!d.has("pellet.width_mm"))
+    bad(d, "pellet.width_mm", "the pellet's width (mm) in a 2D or 3D scene", "nothing");
+  s.pellet_width = d.number("pellet.width_mm");
+  if (s.periodic) {
+    if (d.has("flyer.width_um") && std::abs(d.number("flyer.width_um") * 1e-3 - s.pellet_width) > 1e-12)
+      bad(d, "flyer.width_um", "no value or pellet.width_mm with periodic transverse boundaries",
+          fmt::format("{:g}", d.number("flyer.width_um")));
+    if (sym != "auto" && sym != "full")
+      bad(d, "domain.symmetry", "auto or full with periodic transverse boundaries", sym);
+    s.width = s.pellet_width;
+    s.symmetry = Symmetry::full;
+  } else {
+    if (!d.has("flyer.width_um"))
+      bad(d, "flyer.width_um", "the flyer's width (um) in a 2D or 3D scene", "nothing");
+    s.width = d.number("flyer.width_um") * 1e-3;
+    if (s.width > s.pellet_width)
+      bad(d, "flyer.width_um", fmt::format("at most pellet.width_mm = {:g} mm", s.pellet_width),
+          fmt::format("{:g} um", s.width * 1e3));
+    s.symmetry = sym == "full" ? Symmetry::full
+                 : sym == "half" || (sym == "auto" && s.dimension == 2) ? Symmetry::half
+                                                                         : Symmetry::quarter;
+    if (s.symmetry == Symmetry::quarter && s.dimension == 2)
+      bad(d, "domain.symmetry", "full or half in 2D", "quarter");
+  }
+  if (d.has("flyer.radius_um")) {
+    if (s.dimension != 2) bad(d, "flyer.radius_um", "no value outside 2D (curved flyers are 2D)", "a value");
+    if (s.periodic) bad(d, "flyer.radius_um", "no value with periodic transverse boundaries", "a value");
+    s.radius = d.number("flyer.radius_um") * 1e-3;
+    const double half_angle = 0.5 * s.width / s.radius;
+    if (half_angle >= 0.5 * 3.141592653589793)
+      bad(d, "flyer.radius_um", fmt::format("more than W/pi = {:g} um (the flyer a half circle at most)",
+                                            s.width * 1e3 / 3.141592653589793),
+          fmt::format("{:g}", s.radius * 1e3));
+  }
+}
+
+}  // namespace
+
 RunConfig make_config(const deck::Deck& d) {
   RunConfig c;
   auto& s = c.scene;
@@ -22,6 +84,7 @@ RunConfig make_config(const deck::Deck& d) {
   s.dx = s.thickness / d.number("resolution.d_over_dx");
   s.h_over_dx = d.number("resolution.h_over_dx");
   s.pellet_zero_pressure = d.string("pellet.initial_state") == "zero_pressure";
+  read_geometry(d, s);
 
   using materials::LowDensityCorrection;
   c.materials.form = d.string("eos.energy_form") == "literal" ? materials::EnergyForm::literal
@@ -81,10 +144,10 @@ RunConfig make_config(const deck::Deck& d) {
   c.snapshot_interval = d.number("output.snapshot_interval_us");
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.threads = static_cast<int>(d.integer("threads"));
-  if (c.threads != 1)
-    throw deck::DeckError(fmt::format("{}: key 'threads': expected 1 for the 1D scene (its pair "
-                                      "loop runs on one thread), got {}",
-                                      d.source(), c.threads));
+  c.sph.tensile.enabled = d.boolean("sph.tensile_correction");
+  c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");
+  c.sph.tensile.exponent = d.number("sph.tensile_exponent");
+  c.sph.tensile.h_over_dx = s.h_over_dx;
   return c;
 }
 

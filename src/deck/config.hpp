@@ -10,10 +10,19 @@
 
 namespace ignis {
 
+enum class Symmetry { full, half, quarter };
+
 struct FlyerSceneConfig {
+  int dimension = 1;
   double thickness = 0;     // mm
   double velocity = 0;      // mm/us
   double pellet_length = 0; // mm
+  double width = 0;         // flyer width W (mm); 2D/3D
+  double radius = 0;        // curvature of the flyer's mid-surface (mm); 0: flat
+  double pellet_width = 0;  // mm; 2D/3D
+  Symmetry symmetry = Symmetry::full;
+  bool periodic = false;    // transverse directions wrap around (flyer as wide as the pellet)
+  bool flyer_strength = false;
   double dx = 0;            // initial spacing (mm)
   double h_over_dx = 1.5;
   bool pellet_zero_pressure = true;

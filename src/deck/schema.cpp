@@ -29,16 +29,34 @@ KeySpec boolean(std::string key, bool fallback, std::string doc) {
 std::vector<KeySpec> make_schema() {
   constexpr double inf = 1e300;
   std::vector<KeySpec> s;
-  s.push_back(choice("scene.kind", "flyer_1d", {"flyer_1d"},
-                     "the scene: a flyer on a pellet, one-dimensional (plane, infinite width)"));
-  s.push_back(integer("threads", 1, 1, 1024, "threads for the pair loops (1D scenes: 1)"));
+  s.push_back(choice("scene.kind", "flyer_1d", {"flyer_1d", "flyer_2d", "flyer_3d"},
+                     "the scene: a flyer on a pellet in 1D (plane, infinite width), 2D (plane "
+                     "strain, flyer d x W) or 3D (flyer d x W x W)"));
+  s.push_back(integer("threads", 1, 1, 1024, "OpenMP threads for the particle and pair loops"));
+  s.push_back(choice("domain.symmetry", "auto", {"auto", "full", "half", "quarter"},
+                     "symmetry planes through the flyer's axis (mirror ghosts): half (y = 0), "
+                     "quarter (y = 0 and z = 0, 3D), full (none); auto: half in 2D, quarter "
+                     "in 3D"));
+  s.push_back(choice("domain.transverse", "free", {"free", "periodic"},
+                     "the transverse boundaries: free surfaces, or periodic (flyer and pellet "
+                     "both as wide as pellet.width_mm: a 2D/3D slice of the 1D problem)"));
 
   s.push_back(choice("flyer.material", "kapton", {"kapton"}, "flyer material"));
   s.push_back(required_num("flyer.thickness_um", 0, 1e5, "flyer thickness d (um)"));
   s.push_back(required_num("flyer.velocity_km_s", 0, 20, "impact velocity v_f (km/s)"));
+  s.push_back({"flyer.width_um", Type::number, std::nullopt, false, 0, 1e6, true, {},
+               "flyer width W (um), 2D and 3D with free transverse boundaries"});
+  s.push_back({"flyer.radius_um", Type::number, std::nullopt, false, 0, 1e6, true, {},
+               "radius of curvature of a curved flyer's mid-surface (um, 2D; section 6.3): "
+               "the flyer bulges toward the pellet with the thickness and mass of the flat one"});
+  s.push_back(choice("flyer.strength", "none", {"none", "kapton_dupont"},
+                     "flyer strength: none (hydrodynamic), or elastic-plastic Kapton fitted to "
+                     "DuPont's tensile curve (docs/strength.md)"));
   s.push_back(choice("pellet.material", "hns4", {"hns4"}, "pellet material (HNS-IV, rho0 = 1.6)"));
   s.push_back(num("pellet.length_mm", 2.0, 0, 1e3, "pellet length along the flyer's path (mm)",
                   true));
+  s.push_back({"pellet.width_mm", Type::number, std::nullopt, false, 0, 1e3, true, {},
+               "pellet width (diameter) across the flyer's path (mm), 2D and 3D"});
   s.push_back(choice("pellet.initial_state", "zero_pressure", {"zero_pressure", "zero_energy"},
                      "rest state of the pellet: e0 with P(rho0, e0) = 0, or e = 0 "
                      "(P = -0.084 GPa with Table 2.1)"));
@@ -89,6 +107,11 @@ std::vector<KeySpec> make_schema() {
 
   s.push_back(num("sph.xsph_chi", 0.5, 0, 0.5, "XSPH chi of Eq. 2.23"));
   s.push_back(num("sph.cfl", 0.3, 0, 1, "Courant number of the time step", true));
+  s.push_back(boolean("sph.tensile_correction", false,
+                      "Monaghan's (2000) artificial stress R_ab f^n against the tensile "
+                      "instability (the report leaves it off)"));
+  s.push_back(num("sph.tensile_epsilon", 0.3, 0, 10, "epsilon of the artificial stress"));
+  s.push_back(num("sph.tensile_exponent", 4, 0, 100, "exponent n of f^n", true));
   s.push_back(choice("sph.contact", "no_tension", {"no_tension", "bonded"},
                      "flyer-pellet interface: transmits no tension, or is bonded"));
 

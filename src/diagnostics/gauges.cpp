@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "particles/kernel.hpp"
-#include "particles/neighbours.hpp"
 
 namespace ignis::diagnostics {
 
@@ -20,16 +19,19 @@ Gauges::Gauges(std::vector<double> depths_mm, double interval_us, bool follow_ma
       P_(depth_.size()),
       F_(depth_.size()) {}
 
-Gauges::Reading Gauges::read(const sph::ParticleSet<1>& p, double x) const {
-  using K = sph::Wendland<1>;
-  double h_max = 0;
-  for (double h : p.h) h_max = std::max(h_max, h);
-  const auto [lo, hi] = sph::range_near(p, x, 2.0 * h_max);
+template <int D>
+Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
+  using K = sph::Wendland<D>;
   double w_sum = 0, P_sum = 0, v_sum = 0, F_sum = 0;
   const bool burning = !p.F.empty();
-  for (std::size_t b = lo; b < hi; ++b) {
-    if (p.material[b] != pellet_) continue;
-    const double w = p.m[b] / p.rho[b] * K::value(std::abs(x - p.x[b][0]), p.h[b]);
+  sph::Vec<D> at = sph::Vec<D>::Zero();
+  at[0] = x;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    const double reach = 2.0 * p.h[b];
+    if (p.material[b] != pellet_ || std::abs(p.x[b][0] - x) >= reach) continue;
+    const double r = (p.x[b] - at).norm();
+    if (r >= reach) continue;
+    const double w = p.m[b] / p.rho[b] * K::value(r, p.h[b]);
     w_sum += w;
     P_sum += w * p.P[b];
     v_sum += w * p.v[b][0];
@@ -42,7 +44,8 @@ Gauges::Reading Gauges::read(const sph::ParticleSet<1>& p, double x) const {
   return {P_sum / w_sum, v_sum / w_sum, F_sum / w_sum};
 }
 
-void Gauges::sample(const sph::ParticleSet<1>& p, double t) {
+template <int D>
+void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
   std::vector<Reading> now(x_.size());
   for (std::size_t g = 0; g < x_.size(); ++g) now[g] = read(p, x_[g]);
   if (t_prev_ < 0) {  // the initial state
@@ -80,6 +83,10 @@ std::string table(const std::vector<double>& t, const std::vector<double>& depth
   return out;
 }
 }  // namespace
+
+template void Gauges::sample<1>(const sph::ParticleSet<1>&, double);
+template void Gauges::sample<2>(const sph::ParticleSet<2>&, double);
+template void Gauges::sample<3>(const sph::ParticleSet<3>&, double);
 
 std::string Gauges::csv() const { return table(t_, depth_, P_, 'P'); }
 std::string Gauges::csv_F() const { return table(t_, depth_, F_, 'F'); }

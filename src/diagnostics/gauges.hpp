@@ -3,7 +3,8 @@
 // A gauge follows the material by default (it is advected with the interpolated velocity
 // from its initial depth), as an embedded manganin or PVDF gauge does; `space` keeps it at
 // a fixed position. Values are Shepard interpolants (Eq. 2.5) over pellet particles only,
-// and each sample time is linearly interpolated between the two steps around it.
+// and each sample time is linearly interpolated between the two steps around it. In 2D and
+// 3D the gauges sit on the flyer's axis (y = z = 0) at their depths.
 #pragma once
 #include <string>
 #include <vector>
@@ -17,8 +18,10 @@ class Gauges {
   Gauges(std::vector<double> depths_mm, double interval_us, bool follow_material,
          int pellet_material);
 
-  // Called once at the initial state and after every step.
-  void sample(const sph::ParticleSet<1>& p, double t);
+  // Called once at the initial state and after every step (ghosts included, so a gauge on a
+  // symmetry plane sees both sides).
+  template <int D>
+  void sample(const sph::ParticleSet<D>& p, double t);
 
   const std::vector<double>& times() const { return t_; }
   const std::vector<std::vector<double>>& pressures() const { return P_; }
@@ -30,7 +33,8 @@ class Gauges {
   struct Reading {
     double P, v, F;
   };
-  Reading read(const sph::ParticleSet<1>& p, double x) const;
+  template <int D>
+  Reading read(const sph::ParticleSet<D>& p, double x) const;
 
   std::vector<double> depth_, x_;  // initial depth, current position (mm)
   double interval_;

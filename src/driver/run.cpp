@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <optional>
 
+#include <omp.h>
+
+#include "particles/strength.hpp"
 #include "particles/time_step.hpp"
 #include "src/deck/config.hpp"
 #include "src/diagnostics/compare.hpp"
@@ -21,13 +25,12 @@
 namespace ignis {
 namespace {
 
-using Particles = sph::ParticleSet<1>;
-
 struct Totals {
-  double mass = 0, momentum = 0, energy = 0, kinetic = 0;
+  double mass = 0, momentum = 0, energy = 0, kinetic = 0;  // momentum along the flyer's path
 };
 
-Totals totals(const Particles& p) {
+template <int D>
+Totals totals(const sph::ParticleSet<D>& p) {
   Totals t;
   for (std::size_t a = 0; a < p.n_real; ++a) {
     const double ke = 0.5 * p.m[a] * p.v[a].squaredNorm();
@@ -39,16 +42,18 @@ Totals totals(const Particles& p) {
   return t;
 }
 
-io::SnapshotData snapshot_of(const Particles& p, double t) {
+template <int D>
+io::SnapshotData snapshot_of(const sph::ParticleSet<D>& p, double t) {
   io::SnapshotData s;
   s.time = t;
   s.n = p.n_real;
   s.position.assign(3 * s.n, 0.0);
   s.velocity.assign(3 * s.n, 0.0);
-  for (std::size_t a = 0; a < s.n; ++a) {
-    s.position[3 * a] = p.x[a][0];
-    s.velocity[3 * a] = p.v[a][0];
-  }
+  for (std::size_t a = 0; a < s.n; ++a)
+    for (int k = 0; k < D; ++k) {
+      s.position[3 * a + k] = p.x[a][k];
+      s.velocity[3 * a + k] = p.v[a][k];
+    }
   auto real = [&](const std::vector<double>& v) {
     return std::vector<double>(v.begin(), v.begin() + static_cast<long>(s.n));
   };
@@ -57,11 +62,18 @@ io::SnapshotData snapshot_of(const Particles& p, double t) {
                {"alpha", real(p.alpha)},     {"lambda", real(p.lambda)},
                {"smoothing_length", real(p.h)}, {"mass", real(p.m)}};
   if (!p.F.empty()) s.scalars.push_back({"burn_fraction", real(p.F)});
+  if (p.has_strength()) {
+    std::vector<double> s_eq(s.n);
+    for (std::size_t a = 0; a < s.n; ++a) s_eq[a] = std::sqrt(3.0 * sph::second_invariant<D>(p.S[a]));
+    s.scalars.push_back({"von_mises_stress", std::move(s_eq)});
+    s.scalars.push_back({"plastic_strain", real(p.eps_p)});
+  }
   s.material.assign(p.material.begin(), p.material.begin() + static_cast<long>(s.n));
   return s;
 }
 
-void init_dissipation(Particles& p, const RunConfig& c) {
+template <int D>
+void init_dissipation(sph::ParticleSet<D>& p, const RunConfig& c) {
   const auto& d = c.sph.dissipation;
   for (std::size_t a = 0; a < p.size(); ++a) {
     p.alpha[a] = d.variable ? d.alpha_min : c.static_alpha;
@@ -69,10 +81,20 @@ void init_dissipation(Particles& p, const RunConfig& c) {
   }
 }
 
-std::string particle_state(const Particles& p, std::size_t a) {
-  return fmt::format("particle {} (material {}): x = {:.6g} mm, v = {:.6g} mm/us, rho = {:.6g} "
+template <int D>
+std::string vector_text(const sph::Vec<D>& x) {
+  if constexpr (D == 1) return fmt::format("{:.6g}", x[0]);
+  std::string s = "(";
+  for (int k = 0; k < D; ++k) s += fmt::format("{}{:.6g}", k ? ", " : "", x[k]);
+  return s + ")";
+}
+
+template <int D>
+std::string particle_state(const sph::ParticleSet<D>& p, std::size_t a) {
+  return fmt::format("particle {} (id {}, material {}): x = {} mm, v = {} mm/us, rho = {:.6g} "
                      "g/cm3, e = {:.6g} kJ/g, P = {:.6g} GPa, h = {:.4g} mm",
-                     a, p.material[a], p.x[a][0], p.v[a][0], p.rho[a], p.e[a], p.P[a], p.h[a]);
+                     a, p.id[a], p.material[a], vector_text<D>(p.x[a]), vector_text<D>(p.v[a]),
+                     p.rho[a], p.e[a], p.P[a], p.h[a]);
 }
 
 io::Json deck_echo(const deck::Deck& d) {
@@ -139,9 +161,15 @@ void set_reaction_figures(io::Json& s, const RunConfig& cfg, const std::optional
 }
 
 // summary.json of DESIGN.md's run directory.
+// Figures of a 2D/3D run: neighbours per particle and the closest approach of two particles.
+struct GeometryFigures {
+  double neighbours_mean = 0, min_pair_over_dx = 0, min_pair_t = 0;
+};
+
 io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOutcome& outcome,
                       double t, std::size_t particles, double particles_mean,
-                      const std::optional<Reaction>& reaction, const Drift& drift) {
+                      const std::optional<Reaction>& reaction, const Drift& drift,
+                      const GeometryFigures& geo) {
   io::Json s(io::Json::Object{});
   s.set("deck", deck_echo(deck));
   s.set("wall_s", outcome.wall_s);
@@ -156,6 +184,15 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   s.set("particle_steps_per_s", outcome.wall_s > 0 ? static_cast<double>(outcome.steps) *
                                                          static_cast<double>(particles) / outcome.wall_s
                                                    : 0.0);
+  s.set("dimension", static_cast<long>(cfg.scene.dimension));
+  s.set("threads", static_cast<long>(cfg.threads));
+  s.set("neighbours_mean", geo.neighbours_mean);
+  if (cfg.scene.dimension > 1) {
+    io::Json pair(io::Json::Object{});
+    pair.set("min_over_dx", geo.min_pair_over_dx);
+    pair.set("t_us", geo.min_pair_t);
+    s.set("pairing", std::move(pair));
+  }
   set_reaction_figures(s, cfg, reaction);
   io::Json d(io::Json::Object{});
   d.set("mass", drift.mass);
@@ -166,17 +203,54 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   return s;
 }
 
+// The smallest distance between two particles over the initial spacing, and its pair
+// (real or ghost); pairing at free edges shows as a value well below 1.
+struct PairingCheck {
+  double min_ratio = std::numeric_limits<double>::infinity();
+  double t = 0;
+};
+
+template <int D>
+double min_pair_distance(const sph::ParticleSet<D>& p, const sph::NeighbourList& nl) {
+  double d2 = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : d2)
+  for (std::size_t a = 0; a < nl.particles(); ++a)
+    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k)
+      d2 = std::min(d2, (p.x[a] - p.x[nl.index[k]]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+template <int D>
+RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std::string& out_dir,
+                     std::FILE* out);
+
 }  // namespace
 
 RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out) {
+  const RunConfig cfg = make_config(deck);
+  omp_set_num_threads(cfg.threads);
+  switch (cfg.scene.dimension) {
+    case 1: return run_scene<1>(deck, cfg, out_dir, out);
+    case 2: return run_scene<2>(deck, cfg, out_dir, out);
+    default: return run_scene<3>(deck, cfg, out_dir, out);
+  }
+}
+
+namespace {
+
+template <int D>
+RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std::string& out_dir,
+                     std::FILE* out) {
+  using Particles = sph::ParticleSet<D>;
   const auto wall0 = std::chrono::steady_clock::now();
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
-  RunConfig cfg = make_config(deck);
-  FlyerScene scene = make_flyer_scene(cfg);
+  RunConfig cfg = cfg_in;
+  FlyerScene<D> scene = make_flyer_scene<D>(cfg);
   Particles& p = scene.particles;
   init_dissipation(p, cfg);
+  cfg.sph.strength = scene.materials.strength;
 
   io::RunDirectory dir(out_dir);
   dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
@@ -195,7 +269,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   if (cfg.reaction.enabled) {
     p.F.assign(p.size(), 0.0);
     std::vector<double> depth0(p.size(), 0.0);
-    for (std::size_t a = 0; a < p.size(); ++a) depth0[p.id[a]] = p.x[a][0];
+    for (std::size_t a = 0; a < p.size(); ++a) depth0[p.id[a]] = p.x[a][0];  // depth below x = 0
     reaction.emplace(cfg.reaction, scene.materials.pellet, kHns, std::move(depth0));
     // E0 of the products, per initial volume, is their heat of reaction per unit burn.
     cfg.sph.heat_of_reaction.assign(2, 0.0);
@@ -205,8 +279,11 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
                         cfg.reaction.smoothing ? ", burn-ratio smoothing" : ""));
   }
 
-  sph::StepWorkspace<1> work;
+  sph::StepWorkspace<D> work;
+  const sph::Boundaries<D>& bc = scene.boundaries;
   auto derive = [&scene](Particles& q) { scene.materials.derive(q); };
+  PairingCheck pairing;
+  const double dx0 = cfg.scene.dx;
   const Totals start = totals(p);
   RunOutcome outcome;
   double t = 0, dt = 0, dt_first = 0, next_snapshot = 0;
@@ -216,8 +293,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   };
 
   try {
-    sph::sort_along_x(p);
-    sph::evaluate(p, work, cfg.sph, derive);
+    sph::sort_and_evaluate(p, work, cfg.sph, bc, derive);
     gauges.sample(p, 0.0);
     while (t < cfg.t_end * (1 - 1e-12)) {
       if (t >= next_snapshot - 1e-12) {
@@ -235,10 +311,17 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
         throw std::runtime_error(fmt::format("time.max_steps = {} reached at t = {:.6g} us",
                                              cfg.max_steps, t));
       dt = std::min(dt, cfg.t_end - t);
-      sph::advance(p, work, cfg.sph, dt, derive);
+      sph::advance(p, work, cfg.sph, bc, dt, derive);
       t += dt;
       ++outcome.steps;
-      if (reaction) reaction->burn(p, work.pairs, dt, t);
+      if (reaction) {
+        reaction->burn(p, work.neighbours, dt, t);
+        sph::refresh_ghosts(p);
+      }
+      if constexpr (D > 1) {
+        const double ratio = min_pair_distance(p, work.neighbours) / dx0;
+        if (ratio < pairing.min_ratio) pairing = {ratio, t};
+      }
       particle_time += dt * static_cast<double>(p.n_real);
       gauges.sample(p, t);
       const bool shown =
@@ -269,8 +352,10 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
                     relative(end.momentum, start.momentum, std::abs(start.momentum)),
                     relative(end.energy, start.energy, start.kinetic)};
   const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
-  dir.write("summary.json",
-            summary_json(deck, cfg, outcome, t, p.n_real, particles_mean, reaction, drift).dump());
+  const GeometryFigures geo{work.neighbours.mean(), pairing.min_ratio, pairing.t};
+  dir.write("summary.json", summary_json(deck, cfg, outcome, t, p.n_real, particles_mean,
+                                         reaction, drift, geo)
+                                .dump());
   outcome.report = gauge_report(gauges, cfg.gauge_depths) + reaction_report(reaction) +
                    fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
                                drift.momentum, drift.energy);
@@ -281,22 +366,28 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   return outcome;
 }
 
-std::string describe_run(const deck::Deck& deck) {
-  const RunConfig cfg = make_config(deck);
-  FlyerScene scene = make_flyer_scene(cfg);
-  Particles& p = scene.particles;
+template <int D>
+std::string describe_scene(const deck::Deck& deck, const RunConfig& cfg_in) {
+  RunConfig cfg = cfg_in;
+  FlyerScene<D> scene = make_flyer_scene<D>(cfg);
+  auto& p = scene.particles;
   init_dissipation(p, cfg);
-  sph::StepWorkspace<1> work;
-  sph::evaluate(p, work, cfg.sph, [&scene](Particles& q) { scene.materials.derive(q); });
+  cfg.sph.strength = scene.materials.strength;
+  sph::StepWorkspace<D> work;
+  sph::sort_and_evaluate(p, work, cfg.sph, scene.boundaries,
+                         [&scene](sph::ParticleSet<D>& q) { scene.materials.derive(q); });
   const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
   // The first step, taken at impact with the full closing speed in v_sig, is about the
   // smallest of an inert run: t_end over it bounds the steps from above.
   const double steps = cfg.t_end / dt;
-  const double bytes_per_particle = 8.0 * (2 + 2 + 8) + 4 + 8.0 * (2 + 2 + 4) + 8.0 * 7;
+  // State, rates and step copies per particle; the neighbour lists and pair forces of both
+  // ends of a step per entry.
+  const double bytes_per_particle = 8.0 * (6 * D + 30);
+  const double bytes_per_entry = 2 * (4.0 + 8.0 * D);
   return fmt::format(
       "deck            {}\n"
       "scene           {}\n"
-      "particles       {} (flyer {}, pellet {})\n"
+      "particles       {} (flyer {}, pellet {}), {} ghosts, {:.1f} neighbours each\n"
       "spacing         {:.4g} um (d/dx = {:g}), h = {:.4g} um\n"
       "pellet e0       {:.6g} kJ/g ({})\n"
       "first step      {:.4e} us\n"
@@ -304,10 +395,23 @@ std::string describe_run(const deck::Deck& deck) {
       "particle-steps  {:.3e}\n"
       "memory (est.)   {:.1f} MB\n",
       deck.source(), deck.string("scene.kind"), p.n_real, scene.n_flyer, scene.n_pellet,
+      p.n_ghost(), work.neighbours.mean(),
       cfg.scene.dx * 1e3, deck.number("resolution.d_over_dx"),
       cfg.scene.dx * cfg.scene.h_over_dx * 1e3, scene.pellet_e0,
       deck.string("pellet.initial_state"), dt, steps, cfg.t_end, steps * p.n_real,
-      (bytes_per_particle * p.n_real + 8.0 * 2 * work.pairs.size()) / 1e6);
+      (bytes_per_particle * p.size() + bytes_per_entry * work.neighbours.entries()) / 1e6);
+}
+
+}  // namespace
+
+std::string describe_run(const deck::Deck& deck) {
+  const RunConfig cfg = make_config(deck);
+  omp_set_num_threads(cfg.threads);
+  switch (cfg.scene.dimension) {
+    case 1: return describe_scene<1>(deck, cfg);
+    case 2: return describe_scene<2>(deck, cfg);
+    default: return describe_scene<3>(deck, cfg);
+  }
 }
 
 }  // namespace ignis

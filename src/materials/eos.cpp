@@ -183,6 +183,14 @@ Jwl with_exponential_correction(Jwl j, double mu_L) {
   return j;
 }
 
+// P = (gamma - 1) rho e: G = 0, K = (gamma - 1) rho, so c^2 = gamma P / rho follows from the
+// general P = G + K e.
+EosTerms terms(const IdealGas& g, double rho) { return {0.0, 0.0, (g.gamma - 1.0) * rho, g.gamma - 1.0}; }
+
+PressureSound state(const IdealGas& g, double rho, double e) {
+  return single_state(terms(g, rho), rho, e);
+}
+
 EosTerms terms(const MieGruneisen& m, double rho) {
   const double eta = 1.0 - m.rho0 / rho;
   const double d = 1.0 - m.s * eta;

@@ -48,6 +48,12 @@ struct Jwl {
   double A_L = 0.0, R_L = 0.0;  // constants of the exponential correction (A.26, A.27)
 };
 
+// The ideal (gamma-law) gas, P = (gamma - 1) rho e, for the verification problems (Sod,
+// Sedov) whose exact solutions are known.
+struct IdealGas {
+  double gamma = 1.4;
+};
+
 // Table 2.1 and section 2.4 parameters.
 MieGruneisen kapton(EnergyForm form);
 Jwl hns4_unreacted(EnergyForm form);
@@ -66,10 +72,12 @@ double solve_mu_L(const Jwl& j, double mu_guess = 0.85);
 Jwl with_power_correction(Jwl j, double k = 1.0);
 Jwl with_exponential_correction(Jwl j, double mu_L = 0.85);
 
+EosTerms terms(const IdealGas& g, double rho);
 EosTerms terms(const MieGruneisen& m, double rho);
 EosTerms terms(const Jwl& j, double rho);
 
 // Pressure and c^2 of a single component.
+PressureSound state(const IdealGas& g, double rho, double e);
 PressureSound state(const MieGruneisen& m, double rho, double e);
 PressureSound state(const Jwl& j, double rho, double e);
 

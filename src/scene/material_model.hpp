@@ -3,8 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "particles/particle_set.hpp"
+#include "particles/strength.hpp"
 #include "src/materials/eos.hpp"
 
 namespace ignis {
@@ -20,23 +22,48 @@ struct UnphysicalState : std::runtime_error {
 struct MaterialModel {
   materials::MieGruneisen flyer;
   materials::HnsEos pellet;
+  // Per material; inactive (G = 0) or absent: no strength.
+  std::vector<sph::StrengthParams> strength;
 
+  // P and c of the real particles (ghosts copy theirs). A material with strength carries
+  // elastic waves at sqrt(c^2 + 4G/(3 rho)): that speed enters the time step and the
+  // viscosity's signal speed.
   template <int D>
   void derive(sph::ParticleSet<D>& p) const {
-    for (std::size_t a = 0; a < p.size(); ++a) {
+    const std::size_t n = p.n_real;
+    std::size_t bad = n;
+    std::string why;
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
       materials::PressureSound s;
       try {
         const double F = p.F.empty() ? 0.0 : p.F[a];
         s = p.material[a] == kKapton ? materials::state(flyer, p.rho[a], p.e[a])
                                      : materials::mixture_state(pellet, p.rho[a], p.e[a], F);
       } catch (const std::exception& e) {  // a density outside the EOS's domain
-        throw UnphysicalState(a, e.what());
+        record_failure(bad, why, a, e.what());
+        continue;
       }
-      if (!(s.c2 >= 0.0) || !std::isfinite(s.P))
-        throw UnphysicalState(a, std::isfinite(s.P) ? "imaginary sound speed (c^2 < 0)"
-                                                    : "pressure is not a number");
+      if (!(s.c2 >= 0.0) || !std::isfinite(s.P)) {
+        record_failure(bad, why, a, std::isfinite(s.P) ? "imaginary sound speed (c^2 < 0)"
+                                                       : "pressure is not a number");
+        continue;
+      }
+      const auto m = static_cast<std::size_t>(p.material[a]);
+      const double shear = m < strength.size() ? strength[m].G : 0.0;
       p.P[a] = s.P;
-      p.c[a] = std::sqrt(s.c2);
+      p.c[a] = std::sqrt(s.c2 + 4.0 * shear / (3.0 * p.rho[a]));
+    }
+    if (bad < n) throw UnphysicalState(bad, why);
+  }
+
+ private:
+  // The failing particle of lowest index is reported, whatever the threads' order.
+  static void record_failure(std::size_t& bad, std::string& why, std::size_t a, const char* what) {
+#pragma omp critical(ignis_derive_failure)
+    if (a < bad) {
+      bad = a;
+      why = what;
     }
   }
 };

@@ -14,13 +14,20 @@ Reaction::Reaction(const ReactionConfig& cfg, const materials::HnsEos& eos, int 
       pellet_(pellet_material),
       depth0_(std::move(depth0)) {}
 
-void Reaction::burn(sph::ParticleSet<1>& p, const sph::PairList& pairs, double dt, double t) {
+template <int D>
+void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
+                    double t) {
   const auto crossing = cfg_.land_on_F0max ? materials::F0maxCrossing::land
                                            : materials::F0maxCrossing::step_over;
   const double rho_ignite = eos_.unreacted.rho0 * (1.0 + ig_.a);
-  if (cfg_.smoothing) F_old_.assign(p.F.begin(), p.F.end());
+  if (cfg_.smoothing) F_old_.assign(p.F.begin(), p.F.begin() + static_cast<long>(p.n_real));
   long step_max = 0;
-  for (std::size_t a = 0; a < p.n_real; ++a) {
+  // Sub-step counts are integers: their sums are exact in any order, so the statistics do
+  // not depend on the thread count.
+  double n_sub_sum = 0, reacting = 0;
+  const std::size_t n = p.n_real;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : n_sub_sum, reacting) reduction(max : step_max)
+  for (std::size_t a = 0; a < n; ++a) {
     if (p.material[a] != pellet_) continue;
     // Unburnt and not compressed past the ignition threshold: every rate term is zero.
     if (p.F[a] == 0.0 && p.rho[a] <= rho_ignite) continue;
@@ -30,12 +37,14 @@ void Reaction::burn(sph::ParticleSet<1>& p, const sph::PairList& pairs, double d
     p.F[a] = r.F;
     p.P[a] = r.P;
     if (r.n_sub > 0) {
-      stats_.sum += r.n_sub;
-      stats_.count += 1;
+      n_sub_sum += r.n_sub;
+      reacting += 1;
       step_max = std::max<long>(step_max, r.n_sub);
     }
   }
-  if (cfg_.smoothing) smooth(p, pairs, F_old_);
+  stats_.sum += n_sub_sum;
+  stats_.count += reacting;
+  if (cfg_.smoothing) smooth(p, neighbours, F_old_);
   stats_.max = std::max(stats_.max, step_max);
   stats_.step_max_sum += static_cast<double>(step_max);
   ++stats_.steps;
@@ -53,26 +62,26 @@ void Reaction::burn(sph::ParticleSet<1>& p, const sph::PairList& pairs, double d
 
 // Section 4.3: F replaced by its Shepard average (Eq. 2.5) over pellet neighbours, where
 // that does not lower it below its value before this step's burn.
-void Reaction::smooth(sph::ParticleSet<1>& p, const sph::PairList& pairs,
+template <int D>
+void Reaction::smooth(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours,
                       const std::vector<double>& F_old) {
-  using K = sph::Wendland<1>;
+  using K = sph::Wendland<D>;
   const std::size_t n = p.n_real;
   w_sum_.assign(n, 0.0);
   F_sum_.assign(n, 0.0);
   for (std::size_t a = 0; a < n; ++a) {
-    const double w = p.m[a] / p.rho[a] * K::value(0.0, p.h[a]);
-    w_sum_[a] = w;
-    F_sum_[a] = w * p.F[a];
-  }
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto a = pairs.i[k], b = pairs.j[k];
-    if (p.material[a] != pellet_ || p.material[b] != pellet_) continue;
-    const double W = K::value(std::abs(p.x[a][0] - p.x[b][0]), 0.5 * (p.h[a] + p.h[b]));
-    const double wa = p.m[b] / p.rho[b] * W, wb = p.m[a] / p.rho[a] * W;
-    w_sum_[a] += wa;
-    F_sum_[a] += wa * p.F[b];
-    w_sum_[b] += wb;
-    F_sum_[b] += wb * p.F[a];
+    if (p.material[a] != pellet_) continue;
+    double w_sum = p.m[a] / p.rho[a] * K::value(0.0, p.h[a]);
+    double F_sum = w_sum * p.F[a];
+    for (std::uint32_t k = neighbours.offset[a]; k < neighbours.offset[a + 1]; ++k) {
+      const std::uint32_t b = neighbours.index[k];
+      if (p.material[b] != pellet_) continue;
+      const double w = p.m[b] / p.rho[b] * K::value((p.x[a] - p.x[b]).norm(), 0.5 * (p.h[a] + p.h[b]));
+      w_sum += w;
+      F_sum += w * p.F[b];
+    }
+    w_sum_[a] = w_sum;
+    F_sum_[a] = F_sum;
   }
   for (std::size_t a = 0; a < n; ++a) {
     if (p.material[a] != pellet_) continue;
@@ -84,4 +93,10 @@ void Reaction::smooth(sph::ParticleSet<1>& p, const sph::PairList& pairs,
 
 double Reaction::f_d() const { return detonated_ ? cfg_.L0 / L_run_ : max_F_ - 1.0; }
 
+}  // namespace ignis
+
+namespace ignis {
+template void Reaction::burn<1>(sph::ParticleSet<1>&, const sph::NeighbourList&, double, double);
+template void Reaction::burn<2>(sph::ParticleSet<2>&, const sph::NeighbourList&, double, double);
+template void Reaction::burn<3>(sph::ParticleSet<3>&, const sph::NeighbourList&, double, double);
 }  // namespace ignis

@@ -30,9 +30,11 @@ class Reaction {
   Reaction(const ReactionConfig& cfg, const materials::HnsEos& eos, int pellet_material,
            std::vector<double> depth0);
 
-  // Burns every pellet particle over dt at its post-step (rho, e); updates F and P.
-  // `pairs` (the step's last pair list) is used only by the optional smoothing.
-  void burn(sph::ParticleSet<1>& p, const sph::PairList& pairs, double dt, double t_end_of_step);
+  // Burns every real pellet particle over dt at its post-step (rho, e); updates F and P.
+  // `neighbours` (the step's last lists) are used only by the optional smoothing.
+  template <int D>
+  void burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
+            double t_end_of_step);
 
   double max_F() const { return max_F_; }
   bool detonated() const { return detonated_; }
@@ -43,7 +45,9 @@ class Reaction {
   long last_step_max() const { return last_step_max_; }
 
  private:
-  void smooth(sph::ParticleSet<1>& p, const sph::PairList& pairs, const std::vector<double>& F_old);
+  template <int D>
+  void smooth(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours,
+              const std::vector<double>& F_old);
 
   materials::IgnitionGrowth ig_;
   materials::HnsEos eos_;

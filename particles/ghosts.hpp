@@ -1,0 +1,105 @@
+// Boundary conditions through ghost particles: symmetry planes (mirror images in the planes
+// x_k = 0) and periodic directions (images one period away). Both make ghosts of the real
+// particles near a boundary; an image near two boundaries is imaged again, so corners of a
+// quarter domain and of a periodic strip with a symmetry plane are covered.
+#pragma once
+#include <vector>
+
+#include "particles/particle_set.hpp"
+
+namespace ignis::sph {
+
+template <int D>
+struct Boundaries {
+  // Axes with a symmetry plane at x_k = 0 (the real particles lie at x_k >= 0).
+  std::vector<int> mirror_axes;
+  struct Periodic {
+    int axis;
+    double lo, hi;  // the period is hi - lo; real particles lie in [lo, hi)
+  };
+  std::vector<Periodic> periodic;
+  bool empty() const { return mirror_axes.empty() && periodic.empty(); }
+};
+
+// Maps a real particle that left a periodic strip back into it (mirrors need nothing: a
+// particle's own pressure keeps it off the plane).
+template <int D>
+void wrap_periodic(ParticleSet<D>& p, const Boundaries<D>& bc) {
+  for (const auto& per : bc.periodic) {
+    const double L = per.hi - per.lo;
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      double& x = p.x[a][per.axis];
+      if (x < per.lo) x += L;
+      else if (x >= per.hi) x -= L;
+    }
+  }
+}
+
+// Copies the current real state into the existing ghosts.
+template <int D>
+void refresh_ghosts(ParticleSet<D>& p) {
+  const std::size_t n = p.n_ghost();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) p.copy_ghost(p.n_real + k, p.origin[k], p.image[k]);
+}
+
+// Replaces the ghosts of p by the images of its real particles within `reach` of a boundary.
+template <int D>
+void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
+  p.drop_ghosts();
+  if (bc.empty()) return;
+  struct Candidate {
+    std::uint32_t origin;
+    GhostImage<D> image;
+  };
+  std::vector<Candidate> ghosts;
+  std::vector<GhostImage<D>> images;
+  for (std::uint32_t a = 0; a < p.n_real; ++a) {
+    images.assign(1, GhostImage<D>{});  // the identity: the particle itself
+    auto position = [&](const GhostImage<D>& g) { return Vec<D>(g.flip.cwiseProduct(p.x[a]) + g.shift); };
+    for (int k : bc.mirror_axes) {
+      const std::size_t n = images.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (position(images[i])[k] >= reach) continue;
+        GhostImage<D> g = images[i];
+        g.flip[k] = -g.flip[k];
+        g.shift[k] = -g.shift[k];
+        images.push_back(g);
+      }
+    }
+    for (const auto& per : bc.periodic) {
+      const std::size_t n = images.size();
+      const double L = per.hi - per.lo;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double xk = position(images[i])[per.axis];
+        GhostImage<D> g = images[i];
+        if (xk < per.lo + reach) g.shift[per.axis] += L;
+        else if (xk >= per.hi - reach) g.shift[per.axis] -= L;
+        else continue;
+        images.push_back(g);
+      }
+    }
+    for (std::size_t i = 1; i < images.size(); ++i) ghosts.push_back({a, images[i]});
+  }
+  const std::size_t n_real = p.n_real;
+  p.resize(n_real + ghosts.size());
+  p.origin.resize(ghosts.size());
+  p.image.resize(ghosts.size());
+  for (std::size_t k = 0; k < ghosts.size(); ++k) {
+    p.origin[k] = ghosts[k].origin;
+    p.image[k] = ghosts[k].image;
+  }
+  refresh_ghosts(p);
+}
+
+// A vector field u of the real particles seen at particle b (real or ghost): the velocity a
+// ghost would have if its origin moved with u.
+template <int D>
+Vec<D> seen_at(const std::vector<Vec<D>>& u, std::size_t b, std::size_t n_real,
+               const std::vector<std::uint32_t>& origin, const std::vector<GhostImage<D>>& image) {
+  if (b < n_real) return u[b];
+  const std::size_t k = b - n_real;
+  return image[k].flip.cwiseProduct(u[origin[k]]);
+}
+
+}  // namespace ignis::sph
