@@ -3,6 +3,8 @@
 // particles near a boundary; an image near two boundaries is imaged again, so corners of a
 // quarter domain and of a periodic strip with a symmetry plane are covered.
 #pragma once
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "particles/particle_set.hpp"
@@ -48,6 +50,12 @@ template <int D>
 void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
   p.drop_ghosts();
   if (bc.empty()) return;
+  for (const auto& per : bc.periodic)
+    if (2.0 * reach > per.hi - per.lo)
+      throw std::runtime_error("periodic direction " + std::to_string(per.axis) + " is " +
+                               std::to_string(per.hi - per.lo) + " wide, less than twice the "
+                               "kernel reach " + std::to_string(reach) +
+                               ": its ghosts would need second images");
   struct Candidate {
     std::uint32_t origin;
     GhostImage<D> image;

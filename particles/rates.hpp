@@ -16,6 +16,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "particles/dissipation.hpp"
 #include "particles/kernel.hpp"
@@ -42,7 +43,24 @@ struct SphParams {
   std::vector<double> heat_of_reaction;
   std::vector<StrengthParams> strength;  // per material; empty or inactive: no strength
   TensileCorrection tensile;
+  // 0: every particle keeps its smoothing length. > 0: h follows the density,
+  // h = h_eta (m / rho)^(1/D), so a particle keeps about the same number of neighbours as
+  // the material compresses or expands (standard SPH; the report's 2D solution a).
+  // The largest h it may reach: expanding material (a free surface, a vacuum) would
+  // otherwise grow h without bound, and with it the neighbour search.
+  double h_eta = 0, h_max = std::numeric_limits<double>::infinity();
 };
+
+// The smoothing length of a particle of mass m at density rho when h follows the density.
+template <int D>
+double smoothing_length(const SphParams& prm, double m, double rho) {
+  const double v = m / rho;
+  double h;
+  if constexpr (D == 1) h = prm.h_eta * v;
+  else if constexpr (D == 2) h = prm.h_eta * std::sqrt(v);
+  else h = prm.h_eta * std::cbrt(v);
+  return std::min(h, prm.h_max);
+}
 
 // The energy that artificial conduction evens out (see SphParams::heat_of_reaction).
 template <int D>

@@ -121,6 +121,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     p.x[a] += dt * (w.v_half[a] + (r.dx[a] - p.v[a]));
     p.v[a] = w.v_half[a] + h * r.dv[a];
     p.rho[a] = w.rho_half[a] + h * r.drho[a];
+    if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
     p.e[a] = w.e_half[a] + h * r.de[a];
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
     p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
@@ -134,6 +135,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   for (std::size_t a = 0; a < n; ++a) {
     p.v[a] = w.v_half[a] + h * r.dv[a];
     p.rho[a] = w.rho_half[a] + h * r.drho[a];
+    if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
     p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
     if (strength) update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, true);

@@ -104,6 +104,7 @@ RunConfig make_config(const deck::Deck& d) {
   rx.land_on_F0max = d.string("reaction.F0max_crossing") == "land";
   rx.smoothing = d.boolean("reaction.smoothing");
   rx.L0 = d.number("reaction.L0_mm");
+  rx.stop_at_detonation = d.boolean("reaction.stop_at_detonation");
 
   auto& dis = c.sph.dissipation;
   dis.variable = d.string("dissipation.mode") == "variable";
@@ -148,6 +149,11 @@ RunConfig make_config(const deck::Deck& d) {
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");
   c.sph.tensile.exponent = d.number("sph.tensile_exponent");
   c.sph.tensile.h_over_dx = s.h_over_dx;
+  const std::string& smoothing = d.string("resolution.smoothing_length");
+  if (smoothing == "density" || (smoothing == "auto" && s.dimension > 1)) {
+    c.sph.h_eta = s.h_over_dx;
+    c.sph.h_max = d.number("resolution.h_max_ratio") * s.h_over_dx * s.dx;
+  }
   return c;
 }
 

@@ -42,6 +42,7 @@ struct ReactionConfig {
   bool land_on_F0max = true;
   bool smoothing = false;
   double L0 = 1.0;  // mm
+  bool stop_at_detonation = false;
 };
 
 // F0max of a preset for a flyer of thickness d (mm).

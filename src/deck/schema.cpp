@@ -64,6 +64,13 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("resolution.d_over_dx", 40, 1, 1e6,
                   "flyer thickness over the initial particle spacing d/Delta", false));
   s.push_back(num("resolution.h_over_dx", 1.5, 0.5, 4, "smoothing length over spacing"));
+  s.push_back(choice("resolution.smoothing_length", "auto", {"auto", "constant", "density"},
+                     "constant: every particle keeps h (the report's 1D runs); density: h = "
+                     "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
+                     "solution a); auto: constant in 1D, density in 2D and 3D"));
+  s.push_back(num("resolution.h_max_ratio", 2.0, 1.0, 100,
+                  "with h following the density: the largest h over the initial h (expanding "
+                  "material would grow h, and the neighbour search, without bound)"));
 
   s.push_back(choice("eos.energy_form", "standard", {"standard", "literal"},
                      "energy term: standard (omega rho e, gamma0 rho0 e) or the report's "
@@ -92,6 +99,9 @@ std::vector<KeySpec> make_schema() {
                      "a burn sub-step crossing F0max ends on it (land) or overshoots it"));
   s.push_back(boolean("reaction.smoothing", false,
                       "burn-ratio smoothing of section 4.3 (the report leaves it off)"));
+  s.push_back(boolean("reaction.stop_at_detonation", false,
+                      "end the run when the pellet detonates (critical-velocity searches need "
+                      "no more; the summary's time is then t_det)"));
   s.push_back(num("reaction.L0_mm", 1.0, 0, 1e3, "reference length L0 of f_d (Eq. 5.1, mm)",
                   true));
   s.push_back(choice("dissipation.mode", "variable", {"static", "variable"},

@@ -317,6 +317,11 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
       if (reaction) {
         reaction->burn(p, work.neighbours, dt, t);
         sph::refresh_ghosts(p);
+        if (cfg.reaction.stop_at_detonation && reaction->detonated()) {
+          gauges.sample(p, t);
+          dir.log(fmt::format("detonation at t = {:.6g} us: stopped (reaction.stop_at_detonation)", t));
+          break;
+        }
       }
       if constexpr (D > 1) {
         const double ratio = min_pair_distance(p, work.neighbours) / dx0;

@@ -1,0 +1,22 @@
+#!/bin/bash
+# The flyer-width study of section 6.3 (Fig. 6.9): the 2D critical velocity of the 75 um
+# Kapton flyer for W = 200, 300 and 600 um at spacing 5 um (d/dx = 15), and the 1D value
+# (W infinite) at the same spacing. Each search bisects flyer.velocity_km_s to 0.05 km/s,
+# criterion: the 1.3 mm pellet detonates by 0.35 us (runs stop at detonation).
+#   bash bench/width_study.sh [IGNIS] [OUT]      (about 40 minutes on 2 cores)
+set -euo pipefail
+IGNIS=${1:-build/ignis}
+OUT=${2:-bench/out/width}
+mkdir -p "$OUT"
+common=(--tol 0.05 --jobs 1 --set reaction.stop_at_detonation=true --set output.snapshots=false)
+"$IGNIS" sweep examples/1d/flyer_reactive.toml --critical flyer.velocity_km_s=1.5:3.5 "${common[@]}" \
+  --set flyer.thickness_um=75 --set resolution.d_over_dx=15 --set pellet.length_mm=1.3 \
+  --set time.end_us=0.35 --set gauges.positions_mm=[0.02,0.3,0.5] --out "$OUT/W_inf" > "$OUT/W_inf.log" 2>&1
+for spec in 600:1.8:3.4 300:2.2:3.8 200:2.5:5.0; do
+  IFS=: read -r W lo hi <<< "$spec"
+  "$IGNIS" sweep examples/2d/flyer_width.toml --critical flyer.velocity_km_s=$lo:$hi "${common[@]}" \
+    --set flyer.width_um=$W --out "$OUT/W_$W" > "$OUT/W_$W.log" 2>&1
+done
+for d in "$OUT"/W_*/; do
+  echo "$(basename "$d"): $(cat "$d/critical.json")"
+done

@@ -1,0 +1,163 @@
+// Elastic-plastic SPH: the objective rotation of the deviator, the von Mises return, and the
+// elastic precursor in uniaxial strain against sqrt((K + 4G/3) / rho).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "particles/time_step.hpp"
+#include "src/materials/strength.hpp"
+#include "src/scene/material_model.hpp"
+
+namespace {
+
+using namespace ignis;
+using sph::Tensor;
+
+// A stress carried by a rigid rotation at angular velocity w turns with the body:
+// S(t) = R(wt) S0 R(wt)^T. RK4 on dS/dt of Eq. 2.13 over a quarter turn, 2000 steps: the
+// integration error (dt w)^4 is far below the 1e-9 asserted.
+TEST(Deviator, RigidRotationTurnsTheStressWithTheBody) {
+  const double w = 2.0, G = 1.0;
+  Tensor<2> L;
+  L << 0, -w, w, 0;  // v = w (-y, x): L_kl = dv_k/dx_l
+  Tensor<2> S;
+  S << 0.3, 0.1, 0.1, -0.2;
+  const Tensor<2> S0 = S;
+  const double t_end = 0.25 * std::numbers::pi / w;
+  const int steps = 2000;
+  const double dt = t_end / steps;
+  auto f = [&](const Tensor<2>& s) { return sph::deviatoric_rate<2>(L, s, G); };
+  for (int k = 0; k < steps; ++k) {
+    const Tensor<2> k1 = f(S), k2 = f(S + 0.5 * dt * k1), k3 = f(S + 0.5 * dt * k2),
+                    k4 = f(S + dt * k3);
+    S += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const double c = std::cos(w * t_end), s = std::sin(w * t_end);
+  Tensor<2> R;
+  R << c, -s, s, c;
+  EXPECT_LT((S - R * S0 * R.transpose()).norm(), 1e-9);
+}
+
+// Pure shear strain rate: dS_xy/dt = 2 G eps_xy, the trace stays zero (out-of-plane too).
+TEST(Deviator, ShearAndVolumetricRates) {
+  Tensor<3> L = Tensor<3>::Zero();
+  L(0, 1) = 0.4;  // simple shear: eps_xy = 0.2, spin 0.2
+  const Tensor<3> dS = sph::deviatoric_rate<3>(L, Tensor<3>::Zero(), 1.5);
+  EXPECT_DOUBLE_EQ(dS(0, 1), 2 * 1.5 * 0.2);
+  Tensor<1> compress;
+  compress << -1.0;  // uniaxial strain: dS_xx/dt = 2G (eps - eps/3) = 4/3 G eps
+  EXPECT_DOUBLE_EQ(sph::deviatoric_rate<1>(compress, Tensor<1>::Zero(), 1.5)(0, 0), -2.0);
+}
+
+// J2 of the stored in-plane deviators against the full 3 x 3 deviator they stand for.
+TEST(Deviator, SecondInvariantIncludesTheOutOfPlaneDiagonal) {
+  Tensor<2> S2;
+  S2 << 0.3, 0.1, 0.1, -0.1;
+  Tensor<3> full = Tensor<3>::Zero();
+  full.topLeftCorner<2, 2>() = S2;
+  full(2, 2) = -S2.trace();
+  EXPECT_DOUBLE_EQ(sph::second_invariant<2>(S2), 0.5 * full.squaredNorm());
+  Tensor<1> S1;
+  S1 << 0.4;
+  EXPECT_DOUBLE_EQ(sph::second_invariant<1>(S1), 0.5 * (0.16 + 2 * 0.04));
+}
+
+TEST(Deviator, RadialReturnLandsOnTheYieldSurface) {
+  Tensor<2> S;
+  S << 1.0, 0.5, 0.5, -0.4;
+  const double G = 2.0, Y = 0.7;
+  const double s_eq = std::sqrt(3 * sph::second_invariant<2>(S));
+  const double d_eps = sph::radial_return<2>(S, Y, G);
+  EXPECT_NEAR(std::sqrt(3 * sph::second_invariant<2>(S)), Y, 1e-14);
+  EXPECT_NEAR(d_eps, (s_eq - Y) / (3 * G), 1e-15);
+  EXPECT_EQ(sph::radial_return<2>(S, 1.0, G), 0.0);  // inside: untouched
+}
+
+sph::StrengthParams kapton_strength_params() {
+  const materials::KaptonStrength k = materials::kapton_strength();
+  sph::StrengthParams s;
+  s.G = k.G;
+  s.Y0 = k.hardening.Y0;
+  s.B = k.hardening.B;
+  s.n = k.hardening.n;
+  s.Y_max = k.Y_max;
+  return s;
+}
+
+// A Kapton bar [0, 2 mm) hit by a Kapton flyer [-0.4, 0) at 50 m/s (particle velocity
+// 25 m/s, S_xx = 11 MPa, below 2/3 Y0 = 32 MPa: elastic). The half-amplitude point of the
+// velocity front moves at the longitudinal speed c_L = sqrt(C0^2 + 4G/(3 rho0)) = 2.893 km/s,
+// 5.7 % above the bulk sound speed C0 = 2.737 km/s; the stress behind it is -rho0 c_L u.
+struct Bar {
+  sph::ParticleSet<1> p;
+  MaterialModel materials;
+  sph::SphParams prm;
+  sph::StepWorkspace<1> work;
+  sph::Boundaries<1> bc;
+};
+
+double front_position(const sph::ParticleSet<1>& p, double level) {
+  double x = -1;
+  for (std::size_t a = 0; a < p.n_real; ++a)  // particles are sorted along x
+    if (p.x[a][0] > 0 && p.v[a][0] >= level) x = std::max(x, p.x[a][0]);
+  return x;
+}
+
+TEST(ElasticPrecursor, TravelsAtTheLongitudinalSoundSpeed) {
+  Bar b;
+  const double dx = 0.002, v = 0.05;
+  b.materials.flyer = materials::kapton(materials::EnergyForm::standard);
+  b.materials.strength = {kapton_strength_params()};
+  b.prm.strength = b.materials.strength;
+  auto& p = b.p;
+  const double rho0 = b.materials.flyer.rho0;
+  for (double x = -0.4 + 0.5 * dx; x < 2.0; x += dx) {
+    const std::size_t a = p.size();
+    p.resize(a + 1);
+    p.x[a][0] = x;
+    p.v[a][0] = x < 0 ? v : 0.0;
+    p.rho[a] = rho0;
+    p.m[a] = rho0 * dx;
+    p.h[a] = 1.5 * dx;
+    p.material[a] = kKapton;
+  }
+  p.n_real = p.size();
+  p.enable_strength();
+  auto derive = [&b](sph::ParticleSet<1>& q) { b.materials.derive(q); };
+  sph::sort_and_evaluate(p, b.work, b.prm, b.bc, derive);
+  double t = 0;
+  std::vector<std::pair<double, double>> fronts;
+  for (double t_probe : {0.2, 0.5}) {
+    while (t < t_probe - 1e-12) {
+      const double dt = std::min(sph::stable_dt(p, b.work.rates, 0.3), t_probe - t);
+      sph::advance(p, b.work, b.prm, b.bc, dt, derive);
+      t += dt;
+    }
+    fronts.emplace_back(t, front_position(p, 0.25 * v));
+  }
+  const double G = b.materials.strength[0].G, C0 = b.materials.flyer.C0;
+  const double c_L = std::sqrt(C0 * C0 + 4.0 * G / (3.0 * rho0));
+  const double speed = (fronts[1].second - fronts[0].second) / (fronts[1].first - fronts[0].first);
+  // The front's shape settles within a few h; over 0.3 us the half-amplitude point's speed
+  // is the wave speed to well under the 5.7 % that separates c_L from C0.
+  EXPECT_NEAR(speed, c_L, 0.005 * c_L) << "bulk speed would be " << C0;
+  // Behind the front and ahead of the release from the flyer's rear (it enters the bar at
+  // 2 x 0.4 / c_L = 0.28 us and is at 0.64 mm by 0.5 us; the front is at 1.45 mm), averaged
+  // over [0.75, 1.35] mm where the undamped elastic ringing (about 8 %) averages out: the
+  // stress and particle velocity obey the impedance relation sigma_xx = -rho0 c_L u, and
+  // u is half the impact velocity.
+  double sigma = 0, u = 0;
+  int n = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a)
+    if (p.x[a][0] > 0.75 && p.x[a][0] < 1.35) {
+      sigma += p.S[a](0, 0) - p.P[a];
+      u += p.v[a][0];
+      ++n;
+    }
+  sigma /= n;
+  u /= n;
+  EXPECT_NEAR(u, 0.5 * v, 0.03 * 0.5 * v);
+  EXPECT_NEAR(sigma, -rho0 * c_L * u, 0.02 * rho0 * c_L * u);
+}
+
+}  // namespace

@@ -1,0 +1,154 @@
+// The neighbour search against brute force (variable h, mirror and periodic ghosts), the
+// ghost images, and the independence of the rates from the number of threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "particles/time_step.hpp"
+
+namespace {
+
+using namespace ignis::sph;
+
+// Random particles in the unit box with h between h0 and 4 h0 (smooth in x, as adaptive
+// resolution will make it), their ghosts per bc.
+template <int D>
+ParticleSet<D> random_set(std::size_t n, double h0, const Boundaries<D>& bc, unsigned seed) {
+  ParticleSet<D> p;
+  p.resize(n);
+  p.n_real = n;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (int k = 0; k < D; ++k) p.x[a][k] = u(rng);
+    p.h[a] = h0 * (1.0 + 3.0 * p.x[a][0]);
+    p.v[a] = Vec<D>::Random();
+    p.rho[a] = 1.0 + 0.1 * u(rng);
+    p.m[a] = 1.0 / n;
+    p.e[a] = 1.0 + u(rng);
+    p.P[a] = 1.0 + u(rng);
+    p.c[a] = 1.0;
+  }
+  double h_max = 0;
+  for (double h : p.h) h_max = std::max(h_max, h);
+  make_ghosts(p, bc, 2.0 * h_max);
+  return p;
+}
+
+template <int D>
+void expect_same_as_brute_force(const ParticleSet<D>& p) {
+  NeighbourSearch<D> s;
+  NeighbourList nl;
+  build_neighbours(p, s, nl);
+  ASSERT_EQ(nl.particles(), p.n_real);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    std::set<std::uint32_t> expected, found(nl.index.begin() + nl.offset[a],
+                                            nl.index.begin() + nl.offset[a + 1]);
+    for (std::size_t b = 0; b < p.size(); ++b)
+      if (b != a && (p.x[a] - p.x[b]).norm() < p.h[a] + p.h[b]) expected.insert(b);
+    ASSERT_EQ(found, expected) << "particle " << a;
+    ASSERT_EQ(found.size(), nl.offset[a + 1] - nl.offset[a]) << "duplicates at " << a;
+  }
+}
+
+TEST(Neighbours, MatchBruteForceWithVariableSmoothingLength2D) {
+  Boundaries<2> bc;
+  bc.mirror_axes = {1};
+  bc.periodic = {{0, 0.0, 1.0}};
+  expect_same_as_brute_force(random_set<2>(1500, 0.01, bc, 1));
+}
+
+TEST(Neighbours, MatchBruteForceWithVariableSmoothingLength3D) {
+  Boundaries<3> bc;
+  bc.mirror_axes = {1, 2};  // a quarter domain: corner ghosts too
+  expect_same_as_brute_force(random_set<3>(2000, 0.03, bc, 2));
+}
+
+TEST(Neighbours, MatchBruteForce1D) { expect_same_as_brute_force(random_set<1>(500, 0.002, {}, 3)); }
+
+TEST(Ghosts, MirrorImagesFlipPositionVelocityAndShear) {
+  ParticleSet<3> p;
+  p.resize(1);
+  p.n_real = 1;
+  p.enable_strength();
+  p.x[0] = Vec<3>(0.3, 0.01, 0.02);
+  p.v[0] = Vec<3>(1.0, 2.0, 3.0);
+  p.S[0] << 1, 4, 5, 4, 2, 6, 5, 6, -3;
+  p.h[0] = 0.1;
+  Boundaries<3> bc;
+  bc.mirror_axes = {1, 2};
+  make_ghosts(p, bc, 0.2);
+  ASSERT_EQ(p.n_ghost(), 3u);  // the y mirror, the z mirror, and the corner image
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    const Vec<3> f = p.image[k - 1].flip;
+    EXPECT_EQ(p.x[k], Vec<3>(0.3, 0.01 * f[1], 0.02 * f[2]));
+    EXPECT_EQ(p.v[k], Vec<3>(1.0, 2.0 * f[1], 3.0 * f[2]));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(p.S[k](i, j), p.S[0](i, j) * f[i] * f[j]);
+  }
+}
+
+TEST(Ghosts, PeriodicImagesShiftByThePeriod) {
+  ParticleSet<2> p;
+  p.resize(2);
+  p.n_real = 2;
+  p.x[0] = Vec<2>(0.5, 0.05);
+  p.x[1] = Vec<2>(0.5, 0.5);
+  Boundaries<2> bc;
+  bc.periodic = {{1, 0.0, 1.0}};
+  make_ghosts(p, bc, 0.1);
+  ASSERT_EQ(p.n_ghost(), 1u);
+  EXPECT_EQ(p.origin[0], 0u);
+  EXPECT_DOUBLE_EQ(p.x[2][1], 1.05);
+  bc.periodic = {{1, 0.0, 0.15}};
+  EXPECT_THROW(make_ghosts(p, bc, 0.1), std::runtime_error);  // would need second images
+}
+
+// Rates are sums each particle gathers in a fixed order: bitwise the same on any number of
+// threads.
+TEST(Rates, IndependentOfTheThreadCount) {
+  Boundaries<2> bc;
+  bc.mirror_axes = {1};
+  ParticleSet<2> p = random_set<2>(3000, 0.01, bc, 4);
+  p.alpha.assign(p.size(), 0.5);
+  p.lambda.assign(p.size(), 0.5);
+  SphParams prm;
+  auto rates_on = [&](int threads) {
+    omp_set_num_threads(threads);
+    NeighbourSearch<2> s;
+    NeighbourList nl;
+    build_neighbours(p, s, nl);
+    Rates<2> r;
+    compute_rates(p, nl, prm, r);
+    return r;
+  };
+  const Rates<2> one = rates_on(1), two = rates_on(2);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    ASSERT_EQ(one.dv[a], two.dv[a]);
+    ASSERT_EQ(one.de[a], two.de[a]);
+    ASSERT_EQ(one.drho[a], two.drho[a]);
+  }
+}
+
+// Every pair's two entries are exact negatives: momentum is conserved to round-off.
+TEST(Rates, PairForcesAreAntisymmetric) {
+  ParticleSet<3> p = random_set<3>(800, 0.05, {}, 5);
+  p.alpha.assign(p.size(), 1.0);
+  p.lambda.assign(p.size(), 1.0);
+  NeighbourSearch<3> s;
+  NeighbourList nl;
+  build_neighbours(p, s, nl);
+  Rates<3> r;
+  compute_rates(p, nl, SphParams{}, r);
+  Vec<3> momentum = Vec<3>::Zero(), scale = Vec<3>::Zero();
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    momentum += p.m[a] * r.dv[a];
+    scale += (p.m[a] * r.dv[a]).cwiseAbs();
+  }
+  EXPECT_LT(momentum.norm(), 1e-13 * scale.norm());
+}
+
+}  // namespace
