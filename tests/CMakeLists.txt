@@ -38,6 +38,7 @@ ignis_test(json_test ignis_core)
 ignis_test(shock_test ignis_core)
 ignis_test(run_test ignis_core)
 ignis_test(reactive_run_test ignis_core)
+ignis_test(flyer_2d_3d_test ignis_core)
 ignis_mpi_test(dependencies_test ignis_grid ignis_coupling)
 target_compile_definitions(deck_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
                            IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

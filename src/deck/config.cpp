@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "src/materials/strength.hpp"
+
 namespace ignis {
 
 double F0max_preset(const std::string& preset, double d) {
@@ -29,6 +31,9 @@ void read_geometry(const deck::Deck& d, FlyerSceneConfig& s) {
   s.dimension = kind == "flyer_1d" ? 1 : kind == "flyer_2d" ? 2 : 3;
   s.periodic = d.string("domain.transverse") == "periodic";
   s.flyer_strength = d.string("flyer.strength") == "kapton_dupont";
+  s.flyer_spall = d.has("flyer.spall_GPa") ? d.number("flyer.spall_GPa")
+                  : s.flyer_strength      ? materials::kapton_strength().Y_max
+                                          : 0.0;
   const std::string& sym = d.string("domain.symmetry");
   if (s.dimension == 1) {
     for (const char* key : {"flyer.width_um", "flyer.radius_um", "pellet.width_mm"})

@@ -23,6 +23,7 @@ struct FlyerSceneConfig {
   Symmetry symmetry = Symmetry::full;
   bool periodic = false;    // transverse directions wrap around (flyer as wide as the pellet)
   bool flyer_strength = false;
+  double flyer_spall = 0;   // GPa; <= 0: unlimited tension
   double dx = 0;            // initial spacing (mm)
   double h_over_dx = 1.5;
   bool pellet_zero_pressure = true;

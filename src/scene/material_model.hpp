@@ -1,6 +1,8 @@
 // Binds the scene's materials to the particles: P and c from (rho, e) for every particle.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +26,23 @@ struct MaterialModel {
   materials::HnsEos pellet;
   // Per material; inactive (G = 0) or absent: no strength.
   std::vector<sph::StrengthParams> strength;
+  // The flyer's spall strength (GPa): it carries no tension beyond it, P >= -spall (a
+  // pressure cutoff: material torn apart at the flyer's edges stops pulling).
+  double flyer_spall = std::numeric_limits<double>::infinity();
+
+  // The flyer's P and c^2. At the cutoff, c^2 = dP/drho at fixed P in the energy term,
+  // dG/drho + e dK/drho + (P/rho^2) K with P the cutoff; once the fragments expand so far
+  // that this turns negative (below 13 % of rho0 for the 0.231 GPa cutoff), the cold
+  // curve's dG/drho + e dK/drho, their compressibility if they met again.
+  materials::PressureSound flyer_state(double rho, double e) const {
+    materials::PressureSound s = materials::state(flyer, rho, e);
+    if (!(s.P < -flyer_spall)) return s;
+    const materials::EosTerms t = materials::terms(flyer, rho);
+    const double stiff = t.dG_drho + e * t.dK_drho;
+    s.P = -flyer_spall;
+    s.c2 = std::max(stiff + s.P / (rho * rho) * t.K, stiff);
+    return s;
+  }
 
   // P and c of the real particles (ghosts copy theirs). A material with strength carries
   // elastic waves at sqrt(c^2 + 4G/(3 rho)): that speed enters the time step and the
@@ -38,7 +57,7 @@ struct MaterialModel {
       materials::PressureSound s;
       try {
         const double F = p.F.empty() ? 0.0 : p.F[a];
-        s = p.material[a] == kKapton ? materials::state(flyer, p.rho[a], p.e[a])
+        s = p.material[a] == kKapton ? flyer_state(p.rho[a], p.e[a])
                                      : materials::mixture_state(pellet, p.rho[a], p.e[a], F);
       } catch (const std::exception& e) {  // a density outside the EOS's domain
         record_failure(bad, why, a, e.what());
