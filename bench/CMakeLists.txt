@@ -1,2 +1,4 @@
 add_executable(bench_throughput_1d throughput_1d.cpp)
 target_link_libraries(bench_throughput_1d PRIVATE ignis_core benchmark::benchmark)
+add_executable(bench_throughput_nd throughput_nd.cpp)
+target_link_libraries(bench_throughput_nd PRIVATE ignis_core benchmark::benchmark)

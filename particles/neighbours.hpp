@@ -1,13 +1,14 @@
 // Neighbour search: for every real particle, the particles b (real or ghost) with
 // |x_a - x_b| < 2 h_ab = h_a + h_b, as a compressed full list.
 //
-// Particles are binned by smoothing length into levels a factor 2 apart, each with its own
-// cell grid of cell size 2 h_max(level). A particle queries each level with the radius
-// h_a + h_max(level), so a small particle beside large ones searches no more space than it
-// must: the search stays fast when h varies across the domain (it will with adaptive
-// resolution). Each particle's list is built by that particle alone, in a fixed order
-// (level, cell, particle), so the lists and every sum over them are independent of the
-// number of threads.
+// Particles are binned by smoothing length into levels a factor 2 apart, each with its
+// own cell grid of cell size h_max(level); every cell knows the largest h among its
+// members. A particle queries each level within h_a + h_max(level) and skips every cell
+// whose box lies farther than h_a + (the cell's largest h): where h varies smoothly the
+// particles it tests are nearly those of a uniform search, so the search stays fast when h
+// varies across the domain (it will with adaptive resolution). Each particle's list is
+// built by that particle alone, in a fixed order (level, cell, particle), so the lists and
+// every sum over them are independent of the number of threads.
 #pragma once
 #include <Eigen/Core>
 #include <algorithm>
@@ -38,6 +39,8 @@ struct CellLevel {
   Eigen::Array<long, D, 1> dims;
   std::vector<std::uint32_t> start;   // per cell, into `members`; size cells + 1
   std::vector<std::uint32_t> members; // particle indices grouped by cell
+  std::vector<double> cell_h_max;     // the largest h of each cell's members
+  Eigen::Array<long, D, 1> occupied_lo, occupied_hi;  // the cells holding members
 };
 
 // The search's reusable storage: the cell levels and the fixed-stride scratch lists.
@@ -69,7 +72,7 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     s.hi = s.hi.cwiseMax(p.x[a]);
     h_min = std::min(h_min, p.h[a]);
   }
-  constexpr int max_levels = 8;
+  constexpr int max_levels = 8;  // a factor 2 apart: h over a factor 128
   s.level_of.resize(n);
   std::array<std::size_t, max_levels> members{};
   std::array<double, max_levels> h_max{};
@@ -85,9 +88,9 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   for (int l = 0; l < n_levels; ++l) {
     auto& L = s.levels[l];
     L.h_max = h_max[l];
-    // A cell of 2 h_max, coarsened where the level is sparse in a large box (particles
-    // flying apart) so that empty cells never outnumber the particles by much.
-    L.cell = members[l] ? 2.0 * h_max[l] : 1.0;
+    // A cell of h_max, coarsened where the level is sparse in a large box (particles flying
+    // apart) so that empty cells never outnumber the particles by much.
+    L.cell = members[l] ? h_max[l] : 1.0;
     const Vec<D> extent = s.hi - s.lo;
     for (;;) {
       double cells = 1;
@@ -95,21 +98,30 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
         L.dims[k] = std::max(1L, static_cast<long>(std::ceil(extent[k] / L.cell)) + 1);
         cells *= static_cast<double>(L.dims[k]);
       }
-      if (cells <= 8.0 * static_cast<double>(members[l]) + 64.0) break;
+      if (cells <= 4.0 * static_cast<double>(members[l]) + 64.0) break;
       L.cell *= 1.5;
     }
     long cells = 1;
     for (int k = 0; k < D; ++k) cells *= L.dims[k];
     L.start.assign(static_cast<std::size_t>(cells) + 1, 0);
+    L.cell_h_max.assign(static_cast<std::size_t>(cells), 0.0);
+    L.occupied_lo = L.dims;
+    L.occupied_hi.setConstant(-1);
     L.members.resize(members[l]);
   }
   std::vector<std::uint32_t> cell_of(n);
   for (std::size_t a = 0; a < n; ++a) {
     auto& L = s.levels[s.level_of[a]];
     long c = 0;
-    for (int k = D - 1; k >= 0; --k) c = c * L.dims[k] + cell_coord<D>(p.x[a][k], s.lo[k], L.cell, L.dims[k]);
+    for (int k = D - 1; k >= 0; --k) {
+      const long ck = cell_coord<D>(p.x[a][k], s.lo[k], L.cell, L.dims[k]);
+      L.occupied_lo[k] = std::min(L.occupied_lo[k], ck);
+      L.occupied_hi[k] = std::max(L.occupied_hi[k], ck);
+      c = c * L.dims[k] + ck;
+    }
     cell_of[a] = static_cast<std::uint32_t>(c);
     ++L.start[c + 1];
+    L.cell_h_max[c] = std::max(L.cell_h_max[c], p.h[a]);
   }
   for (auto& L : s.levels) std::partial_sum(L.start.begin(), L.start.end(), L.start.begin());
   std::vector<std::vector<std::uint32_t>> cursor(s.levels.size());
@@ -119,6 +131,11 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     const int l = s.level_of[a];
     s.levels[l].members[cursor[l][cell_of[a]]++] = static_cast<std::uint32_t>(a);
   }
+}
+
+// The distance from x to the interval [lo, lo + width) along one axis.
+inline double gap(double x, double lo, double width) {
+  return x < lo ? lo - x : (x > lo + width ? x - lo - width : 0.0);
 }
 
 // Appends to out[0..cap) the neighbours of real particle a; returns how many there are
@@ -133,11 +150,17 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
     if (L.members.empty()) continue;
     const double R = ha + L.h_max;
     Eigen::Array<long, D, 1> c0, c1;
-    for (int k = 0; k < D; ++k) {
-      c0[k] = detail::cell_coord<D>(xa[k] - R, s.lo[k], L.cell, L.dims[k]);
-      c1[k] = detail::cell_coord<D>(xa[k] + R, s.lo[k], L.cell, L.dims[k]);
+    bool disjoint = false;
+    for (int k = 0; k < D; ++k) {  // the cells within R, clipped to those the level occupies
+      c0[k] = std::max(cell_coord<D>(xa[k] - R, s.lo[k], L.cell, L.dims[k]), L.occupied_lo[k]);
+      c1[k] = std::min(cell_coord<D>(xa[k] + R, s.lo[k], L.cell, L.dims[k]), L.occupied_hi[k]);
+      disjoint = disjoint || c0[k] > c1[k];
     }
-    auto scan_cell = [&](long c) {
+    if (disjoint) continue;
+    // A cell whose box is farther than h_a + its largest h holds no neighbour.
+    auto scan_cell = [&](long c, double gap2) {
+      const double reach_cell = ha + L.cell_h_max[c];
+      if (gap2 >= reach_cell * reach_cell) return;
       for (std::uint32_t q = L.start[c]; q < L.start[c + 1]; ++q) {
         const std::uint32_t b = L.members[q];
         if (b == a) continue;
@@ -148,15 +171,26 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
         }
       }
     };
+    auto axis_gap2 = [&](int k, long i) {
+      const double g = gap(xa[k], s.lo[k] + static_cast<double>(i) * L.cell, L.cell);
+      return g * g;
+    };
     if constexpr (D == 1) {
-      for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(i);
+      for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(i, axis_gap2(0, i));
     } else if constexpr (D == 2) {
-      for (long j = c0[1]; j <= c1[1]; ++j)
-        for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(j * L.dims[0] + i);
+      for (long j = c0[1]; j <= c1[1]; ++j) {
+        const double gy = axis_gap2(1, j);
+        for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(j * L.dims[0] + i, gy + axis_gap2(0, i));
+      }
     } else {
-      for (long k = c0[2]; k <= c1[2]; ++k)
-        for (long j = c0[1]; j <= c1[1]; ++j)
-          for (long i = c0[0]; i <= c1[0]; ++i) scan_cell((k * L.dims[1] + j) * L.dims[0] + i);
+      for (long k = c0[2]; k <= c1[2]; ++k) {
+        const double gz = axis_gap2(2, k);
+        for (long j = c0[1]; j <= c1[1]; ++j) {
+          const double gyz = gz + axis_gap2(1, j);
+          const long row = (k * L.dims[1] + j) * L.dims[0];
+          for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(row + i, gyz + axis_gap2(0, i));
+        }
+      }
     }
   }
   return found;

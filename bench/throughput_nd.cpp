@@ -1,0 +1,176 @@
+// Particle-steps per second of the 2D and 3D flyer scenes on 1 and 2 threads, with the
+// pieces of a step measured apart, and the neighbour search when h varies by a factor 4.
+//   build/bench/bench_throughput_nd --benchmark_repetitions=3 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <memory>
+#include <random>
+
+#include "particles/time_step.hpp"
+#include "src/deck/config.hpp"
+#include "src/deck/deck.hpp"
+#include "src/scene/flyer_scene.hpp"
+
+namespace {
+
+using namespace ignis;
+
+template <int D>
+struct Setup {
+  RunConfig cfg;
+  FlyerScene<D> scene;
+  sph::StepWorkspace<D> work;
+  auto derive() {
+    return [this](sph::ParticleSet<D>& q) { scene.materials.derive(q); };
+  }
+};
+
+// Section 6.1.1's scene (75 x 200 um Kapton at 3.8 km/s, inert pellet 1.0 x 1.2 mm, half
+// domain) in 2D at spacing 5 um (~24,000 particles), and its 3D quarter-domain analogue
+// (75 x 200 x 200 um flyer, pellet 0.4 mm long and 0.6 mm across) at 10 um (~72,000),
+// advanced 60 steps past impact so that shock, switches and strength are live.
+template <int D>
+std::unique_ptr<Setup<D>> make_setup() {
+  const std::string text = D == 2 ? R"(
+[scene]
+kind = "flyer_2d"
+[flyer]
+thickness_um = 75
+width_um = 200
+velocity_km_s = 3.8
+strength = "kapton_dupont"
+[pellet]
+length_mm = 1.0
+width_mm = 1.2
+[resolution]
+d_over_dx = 15
+)"
+                                  : R"(
+[scene]
+kind = "flyer_3d"
+[flyer]
+thickness_um = 75
+width_um = 200
+velocity_km_s = 3.8
+strength = "kapton_dupont"
+[pellet]
+length_mm = 0.4
+width_mm = 0.6
+[resolution]
+d_over_dx = 7.5
+[gauges]
+positions_mm = [0.02, 0.2]
+)";
+  auto s = std::make_unique<Setup<D>>();
+  s->cfg = make_config(deck::Deck::parse(text, "bench", {}));
+  s->scene = make_flyer_scene<D>(s->cfg);
+  s->cfg.sph.strength = s->scene.materials.strength;
+  auto& p = s->scene.particles;
+  for (std::size_t a = 0; a < p.size(); ++a) p.alpha[a] = p.lambda[a] = 0.0;
+  sph::sort_and_evaluate(p, s->work, s->cfg.sph, s->scene.boundaries, s->derive());
+  for (int k = 0; k < 60; ++k)
+    sph::advance(p, s->work, s->cfg.sph, s->scene.boundaries,
+                 sph::stable_dt(p, s->work.rates, s->cfg.cfl), s->derive());
+  return s;
+}
+
+template <int D>
+void BM_Step(benchmark::State& st) {
+  omp_set_num_threads(static_cast<int>(st.range(0)));
+  auto s = make_setup<D>();
+  auto& p = s->scene.particles;
+  const double dt = sph::stable_dt(p, s->work.rates, s->cfg.cfl);
+  for (auto _ : st) sph::advance(p, s->work, s->cfg.sph, s->scene.boundaries, dt, s->derive());
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(p.n_real));
+  st.counters["particles"] = static_cast<double>(p.n_real);
+  st.counters["neighbours"] = s->work.neighbours.mean();
+}
+BENCHMARK(BM_Step<2>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Step<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+template <int D>
+void BM_Neighbours(benchmark::State& st) {
+  omp_set_num_threads(1);
+  auto s = make_setup<D>();
+  for (auto _ : st) sph::build_neighbours(s->scene.particles, s->work.search, s->work.neighbours);
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+}
+BENCHMARK(BM_Neighbours<2>)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Neighbours<3>)->Unit(benchmark::kMillisecond);
+
+template <int D>
+void BM_Rates(benchmark::State& st) {
+  omp_set_num_threads(1);
+  auto s = make_setup<D>();
+  for (auto _ : st)
+    sph::compute_rates(s->scene.particles, s->work.neighbours, s->cfg.sph, s->work.rates);
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+}
+BENCHMARK(BM_Rates<2>)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rates<3>)->Unit(benchmark::kMillisecond);
+
+template <int D>
+void BM_Materials(benchmark::State& st) {
+  omp_set_num_threads(1);
+  auto s = make_setup<D>();
+  for (auto _ : st) s->scene.materials.derive(s->scene.particles);
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+}
+BENCHMARK(BM_Materials<2>)->Unit(benchmark::kMillisecond);
+
+// A lattice whose spacing grows smoothly by a factor `range` along x (h = 1.5 spacing), as
+// adaptive resolution will make it, against the uniform one (range 1): the neighbour lists
+// per particle should cost about the same.
+template <int D>
+sph::ParticleSet<D> graded_lattice(double range, std::size_t target) {
+  sph::ParticleSet<D> p;
+  const double dx0 = std::pow(1.0 / static_cast<double>(target), 1.0 / D);
+  double x = 0;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  while (x < 1.0) {
+    const double dx = dx0 * (1.0 + (range - 1.0) * x) / (range > 1 ? 0.5 * (1 + range) : 1.0);
+    const long n = std::max(1L, std::lround(1.0 / dx));
+    if constexpr (D == 2) {
+      for (long j = 0; j < n; ++j) {
+        const std::size_t a = p.size();
+        p.resize(a + 1);
+        p.x[a] = sph::Vec<D>(x + jitter(rng) * dx, (j + 0.5 + jitter(rng)) / n);
+        p.h[a] = 1.5 * dx;
+      }
+    } else {
+      for (long j = 0; j < n; ++j)
+        for (long k = 0; k < n; ++k) {
+          const std::size_t a = p.size();
+          p.resize(a + 1);
+          p.x[a] = sph::Vec<D>(x + jitter(rng) * dx, (j + 0.5 + jitter(rng)) / n, (k + 0.5 + jitter(rng)) / n);
+          p.h[a] = 1.5 * dx;
+        }
+    }
+    x += dx;
+  }
+  p.n_real = p.size();
+  sph::sort_along_curve(p);
+  return p;
+}
+
+template <int D>
+void BM_NeighboursGradedH(benchmark::State& st) {
+  omp_set_num_threads(1);
+  const double range = static_cast<double>(st.range(0));
+  auto p = graded_lattice<D>(range, D == 2 ? 40000 : 60000);
+  sph::NeighbourSearch<D> s;
+  sph::NeighbourList nl;
+  for (auto _ : st) sph::build_neighbours(p, s, nl);
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(p.n_real));
+  st.counters["particles"] = static_cast<double>(p.n_real);
+  st.counters["neighbours"] = nl.mean();
+  st.counters["levels"] = static_cast<double>(s.levels.size());
+}
+BENCHMARK(BM_NeighboursGradedH<2>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighboursGradedH<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
