@@ -1,7 +1,8 @@
 // Neighbour search: for every real particle, the particles b (real or ghost) with
 // |x_a - x_b| < 2 h_ab = h_a + h_b, as a compressed full list.
 //
-// Particles are binned by smoothing length into levels a factor 2 apart, each with its
+// In 1D the particles are kept in x order and each scans outward from its place. In 2D and
+// 3D they are binned by smoothing length into levels a factor 2 apart, each with its
 // own cell grid of cell size h_max(level); every cell knows the largest h among its
 // members. A particle queries each level within h_a + h_max(level) and skips every cell
 // whose box lies farther than h_a + (the cell's largest h): where h varies smoothly the
@@ -51,6 +52,10 @@ struct NeighbourSearch {
   Vec<D> lo, hi;
   std::size_t capacity = 16 * (1 << D);  // entries per particle in the scratch
   std::vector<std::uint32_t> scratch, count;
+  // 1D: all particles in x order (kept from one search to the next: nearly sorted), and
+  // each particle's place in it.
+  std::vector<std::uint32_t> order, rank;
+  double h_max = 0;
 };
 
 namespace detail {
@@ -196,12 +201,51 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
   return found;
 }
 
+// 1D: the x order of all particles, restored by insertion sort (the particles of one step
+// are nearly in the order of the last: linear time), and h_max.
+inline void sort_order_1d(const ParticleSet<1>& p, NeighbourSearch<1>& s) {
+  const std::size_t n = p.size();
+  if (s.order.size() != n) {
+    s.order.resize(n);
+    std::iota(s.order.begin(), s.order.end(), 0u);
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::uint32_t a = s.order[i];
+    const double x = p.x[a][0];
+    std::size_t j = i;
+    for (; j > 0 && p.x[s.order[j - 1]][0] > x; --j) s.order[j] = s.order[j - 1];
+    s.order[j] = a;
+  }
+  s.rank.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.rank[s.order[i]] = static_cast<std::uint32_t>(i);
+  s.h_max = 0;
+  for (double h : p.h) s.h_max = std::max(s.h_max, h);
+}
+
+// 1D: the neighbours of a, scanning outward from its place in x order, left then right.
+inline std::size_t find_neighbours_1d(const ParticleSet<1>& p, const NeighbourSearch<1>& s,
+                                      std::size_t a, std::uint32_t* out, std::size_t cap) {
+  std::size_t found = 0;
+  const double xa = p.x[a][0], ha = p.h[a], reach_max = ha + s.h_max;
+  auto test = [&](std::uint32_t b) {
+    if (std::abs(p.x[b][0] - xa) < ha + p.h[b]) {
+      if (found < cap) out[found] = b;
+      ++found;
+    }
+  };
+  const std::size_t i = s.rank[a], n = s.order.size();
+  for (std::size_t j = i; j > 0 && xa - p.x[s.order[j - 1]][0] < reach_max; --j) test(s.order[j - 1]);
+  for (std::size_t j = i + 1; j < n && p.x[s.order[j]][0] - xa < reach_max; ++j) test(s.order[j]);
+  return found;
+}
+
 }  // namespace detail
 
 // The full neighbour lists of the real particles of p (ghosts included as neighbours).
 template <int D>
 void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourList& nl) {
-  detail::bin_levels(p, s);
+  if constexpr (D == 1) detail::sort_order_1d(p, s);
+  else detail::bin_levels(p, s);
   const std::size_t n = p.n_real;
   s.count.assign(n, 0);
   for (;;) {
@@ -209,8 +253,11 @@ void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourL
     std::size_t most = 0;
 #pragma omp parallel for schedule(static) reduction(max : most)
     for (std::size_t a = 0; a < n; ++a) {
-      s.count[a] = static_cast<std::uint32_t>(
-          detail::find_neighbours(p, s, a, s.scratch.data() + a * s.capacity, s.capacity));
+      std::uint32_t* out = s.scratch.data() + a * s.capacity;
+      if constexpr (D == 1)
+        s.count[a] = static_cast<std::uint32_t>(detail::find_neighbours_1d(p, s, a, out, s.capacity));
+      else
+        s.count[a] = static_cast<std::uint32_t>(detail::find_neighbours(p, s, a, out, s.capacity));
       most = std::max<std::size_t>(most, s.count[a]);
     }
     if (most <= s.capacity) break;

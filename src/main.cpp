@@ -9,6 +9,7 @@
 
 #include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
+#include "src/deck/schema.hpp"
 #include "src/diagnostics/compare.hpp"
 #include "src/driver/run.hpp"
 #include "src/driver/sweep.hpp"
@@ -137,6 +138,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
   sweep->add_option("--out", out_dir, "sweep directory (default runs/sweep-<deck name>)");
 
+  auto* keys = app.add_subcommand("keys", "print the deck reference (every key) as a Markdown table");
+
   std::vector<std::string> dirs;
   double P_trig = 1.0, t_end = 0.4, ref_filter_ns = 0.0;
   std::string json_path;
@@ -188,6 +191,10 @@ int main(int argc, char** argv) {
       const auto [key, r] = parse_range("--critical", critical, 2);
       validate(key, r[0]);
       return ignis::sweep_critical(opt, key, r[0], r[1], tol, ignis::parse_criterion(criterion));
+    }
+    if (*keys) {
+      fmt::print("{}", ignis::deck::reference_table());
+      return 0;
     }
     if (*compare) return compare_command(dirs, P_trig, t_end, ref_filter_ns, json_path);
   } catch (const ignis::deck::DeckError& e) {

@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
+#include "src/deck/schema.hpp"
 
 using ignis::deck::Deck;
 using ignis::deck::DeckError;
@@ -125,4 +127,15 @@ TEST(Deck, ExampleDecksAreValid) {
     if (entry.path().extension() != ".toml") continue;
     EXPECT_NO_THROW(ignis::make_config(Deck::load(entry.path().string()))) << entry.path();
   }
+}
+
+// The README's deck reference is the schema's table, row for row (`ignis keys` prints it).
+TEST(Deck, ReadmeListsEveryKeyAsTheSchemaDoes) {
+  std::ifstream in(std::string(IGNIS_SOURCE_DIR) + "/README.md");
+  std::stringstream readme;
+  readme << in.rdbuf();
+  std::stringstream table(ignis::deck::reference_table());
+  std::string row;
+  while (std::getline(table, row))
+    EXPECT_NE(readme.str().find(row), std::string::npos) << "README.md lacks the row: " << row;
 }

@@ -192,4 +192,31 @@ std::string expectation(const KeySpec& k) {
   return s;
 }
 
+namespace {
+
+std::string default_text(const KeySpec& k) {
+  if (!k.fallback) return k.required ? "required" : "unset";
+  return std::visit(
+      [](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::string>) return "`\"" + v + "\"`";
+        else if constexpr (std::is_same_v<T, bool>) return v ? "`true`" : "`false`";
+        else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          std::string s = "`[";
+          for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{:g}", i ? ", " : "", v[i]);
+          return s + "]`";
+        } else return fmt::format("`{:g}`", static_cast<double>(v));
+      },
+      *k.fallback);
+}
+
+}  // namespace
+
+std::string reference_table() {
+  std::string t = "| key | default | expected | meaning |\n|---|---|---|---|\n";
+  for (const auto& k : schema())
+    t += fmt::format("| `{}` | {} | {} | {} |\n", k.key, default_text(k), expectation(k), k.doc);
+  return t;
+}
+
 }  // namespace ignis::deck

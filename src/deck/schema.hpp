@@ -29,4 +29,7 @@ const KeySpec* find_key(const std::string& key);
 std::string type_name(Type t);
 std::string expectation(const KeySpec& spec);  // "a number > 0", "one of static, variable"
 
+// The README's deck reference: a Markdown table, one row per key (`ignis keys` prints it).
+std::string reference_table();
+
 }  // namespace ignis::deck
