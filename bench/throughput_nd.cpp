@@ -32,7 +32,7 @@ struct Setup {
 // advanced 60 steps past impact so that shock, switches and strength are live.
 template <int D>
 std::unique_ptr<Setup<D>> make_setup() {
-  const std::string text = D == 2 ? R"(
+  const char* text = R"(
 [scene]
 kind = "flyer_2d"
 [flyer]
@@ -45,25 +45,15 @@ length_mm = 1.0
 width_mm = 1.2
 [resolution]
 d_over_dx = 15
-)"
-                                  : R"(
-[scene]
-kind = "flyer_3d"
-[flyer]
-thickness_um = 75
-width_um = 200
-velocity_km_s = 3.8
-strength = "kapton_dupont"
-[pellet]
-length_mm = 0.4
-width_mm = 0.6
-[resolution]
-d_over_dx = 7.5
 [gauges]
 positions_mm = [0.02, 0.2]
 )";
+  const std::vector<std::string> sets =
+      D == 2 ? std::vector<std::string>{}
+             : std::vector<std::string>{"scene.kind=flyer_3d", "pellet.length_mm=0.4",
+                                        "pellet.width_mm=0.6", "resolution.d_over_dx=7.5"};
   auto s = std::make_unique<Setup<D>>();
-  s->cfg = make_config(deck::Deck::parse(text, "bench", {}));
+  s->cfg = make_config(deck::Deck::parse(text, "bench", sets));
   s->scene = make_flyer_scene<D>(s->cfg);
   s->cfg.sph.strength = s->scene.materials.strength;
   auto& p = s->scene.particles;
@@ -89,33 +79,36 @@ void BM_Step(benchmark::State& st) {
 BENCHMARK(BM_Step<2>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Step<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-template <int D>
-void BM_Neighbours(benchmark::State& st) {
+// One piece of a step, on one thread, over the set-up's particles.
+template <int D, class Piece>
+void time_piece(benchmark::State& st, Piece piece) {
   omp_set_num_threads(1);
   auto s = make_setup<D>();
-  for (auto _ : st) sph::build_neighbours(s->scene.particles, s->work.search, s->work.neighbours);
+  for (auto _ : st) piece(*s);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+}
+
+template <int D>
+void BM_Neighbours(benchmark::State& st) {
+  time_piece<D>(st, [](Setup<D>& s) {
+    sph::build_neighbours(s.scene.particles, s.work.search, s.work.neighbours);
+  });
 }
 BENCHMARK(BM_Neighbours<2>)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Neighbours<3>)->Unit(benchmark::kMillisecond);
 
 template <int D>
 void BM_Rates(benchmark::State& st) {
-  omp_set_num_threads(1);
-  auto s = make_setup<D>();
-  for (auto _ : st)
-    sph::compute_rates(s->scene.particles, s->work.neighbours, s->cfg.sph, s->work.rates);
-  st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+  time_piece<D>(st, [](Setup<D>& s) {
+    sph::compute_rates(s.scene.particles, s.work.neighbours, s.cfg.sph, s.work.rates);
+  });
 }
 BENCHMARK(BM_Rates<2>)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rates<3>)->Unit(benchmark::kMillisecond);
 
 template <int D>
 void BM_Materials(benchmark::State& st) {
-  omp_set_num_threads(1);
-  auto s = make_setup<D>();
-  for (auto _ : st) s->scene.materials.derive(s->scene.particles);
-  st.SetItemsProcessed(st.iterations() * static_cast<long>(s->scene.particles.n_real));
+  time_piece<D>(st, [](Setup<D>& s) { s.scene.materials.derive(s.scene.particles); });
 }
 BENCHMARK(BM_Materials<2>)->Unit(benchmark::kMillisecond);
 

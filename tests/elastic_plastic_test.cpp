@@ -6,6 +6,7 @@
 
 #include "particles/time_step.hpp"
 #include "src/materials/strength.hpp"
+#include "src/scene/flyer_scene.hpp"
 #include "src/scene/material_model.hpp"
 
 namespace {
@@ -71,17 +72,6 @@ TEST(Deviator, RadialReturnLandsOnTheYieldSurface) {
   EXPECT_NEAR(std::sqrt(3 * sph::second_invariant<2>(S)), Y, 1e-14);
   EXPECT_NEAR(d_eps, (s_eq - Y) / (3 * G), 1e-15);
   EXPECT_EQ(sph::radial_return<2>(S, 1.0, G), 0.0);  // inside: untouched
-}
-
-sph::StrengthParams kapton_strength_params() {
-  const materials::KaptonStrength k = materials::kapton_strength();
-  sph::StrengthParams s;
-  s.G = k.G;
-  s.Y0 = k.hardening.Y0;
-  s.B = k.hardening.B;
-  s.n = k.hardening.n;
-  s.Y_max = k.Y_max;
-  return s;
 }
 
 // A Kapton bar [0, 2 mm) hit by a Kapton flyer [-0.4, 0) at 50 m/s (particle velocity

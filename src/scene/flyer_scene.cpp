@@ -113,7 +113,9 @@ sph::Boundaries<D> make_boundaries(const FlyerSceneConfig& sc) {
   return bc;
 }
 
-sph::StrengthParams flyer_strength() {
+}  // namespace
+
+sph::StrengthParams kapton_strength_params() {
   const materials::KaptonStrength k = materials::kapton_strength();
   sph::StrengthParams s;
   s.G = k.G;
@@ -123,8 +125,6 @@ sph::StrengthParams flyer_strength() {
   s.Y_max = k.Y_max;
   return s;
 }
-
-}  // namespace
 
 template <int D>
 FlyerScene<D> make_flyer_scene(const RunConfig& c) {
@@ -161,7 +161,7 @@ FlyerScene<D> make_flyer_scene(const RunConfig& c) {
   if (sc.flyer_strength) {
     p.enable_strength();
     s.materials.strength.assign(2, sph::StrengthParams{});
-    s.materials.strength[kKapton] = flyer_strength();
+    s.materials.strength[kKapton] = kapton_strength_params();
   }
   return s;
 }

@@ -6,6 +6,7 @@
 #pragma once
 #include "particles/ghosts.hpp"
 #include "particles/particle_set.hpp"
+#include "particles/strength.hpp"
 #include "src/deck/config.hpp"
 #include "src/scene/material_model.hpp"
 
@@ -21,6 +22,9 @@ struct FlyerScene {
 };
 
 materials::HnsEos make_pellet_eos(const MaterialsConfig& m);
+
+// Kapton's strength (the DuPont fit of src/materials/strength.hpp) as the SPH takes it.
+sph::StrengthParams kapton_strength_params();
 
 template <int D>
 FlyerScene<D> make_flyer_scene(const RunConfig& c);
