@@ -127,6 +127,7 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       const Vec<D> vab = p.v[a] - p.v[b];
       const double vdotr = vab.dot(rab);
       const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
+      const double inv_rho_ab = 1.0 / rho_ab;
       const double c_ab = 0.5 * (p.c[a] + p.c[b]);
       const bool same = p.material[a] == p.material[b];
       const bool coupled = same || !prm.contact_no_tension;
@@ -137,7 +138,8 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
                                       : std::max(r.P_over_rho2[a], 0.0) +
                                             std::max(r.P_over_rho2[b], 0.0);
       Vec<D> g = -(pressure + Pi) * F * rab;
-      if (strength && coupled) g += F * ((r.S_over_rho2[a] + r.S_over_rho2[b]) * rab);
+      if (strength && coupled && (str || strength_of(prm, p.material[b])))
+        g += F * ((r.S_over_rho2[a] + r.S_over_rho2[b]) * rab);
       if (tc.enabled && same) {
         const double f = W * K::h_pow_D(h_ab) * inv_W_ref;
         g += (F * std::pow(f, tc.exponent)) * ((r.R_tensile[a] + r.R_tensile[b]) * rab);
@@ -147,16 +149,16 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       work -= 0.5 * p.m[b] * vab.dot(g);
       const double vF = vdotr * F;
       drho += r.volume[b] * vF;
-      v_sig = std::max(v_sig, c_ab - 2.0 * vdotr / std::max(dist, 1e-300));
+      v_sig = std::max(v_sig, c_ab - 2.0 * vdotr / dist);
 
       if (!same) continue;
       const double de_ab = r.e_thermal[a] - r.e_thermal[b];
       const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
       if (lambda_ab > 0.0)
         cond += p.m[b] * lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
-                F / rho_ab;
+                F * inv_rho_ab;
       lap += r.volume[b] * 2.0 * de_ab * F;
-      if (chi > 0.0) xsph -= (p.m[b] * chi * W / rho_ab) * vab;
+      if (chi > 0.0) xsph -= (p.m[b] * chi * W * inv_rho_ab) * vab;
       if (str) grad_v -= (r.volume[b] * F) * (vab * rab.transpose());
     }
     r.dv[a] = dv;

@@ -34,8 +34,10 @@ struct StepWorkspace {
   std::vector<Vec<D>> g_start;
   std::vector<std::uint32_t> origin_start;
   std::vector<GhostImage<D>> image_start;
-  // Particles are reordered along the space-filling curve every `sort_interval` steps.
-  int sort_interval = 25, steps_since_sort = 0;
+  // Particles are reordered along the space-filling curve every `sort_interval` steps (a
+  // reorder costs an extra evaluation). 1D particles barely change their order, and the 1D
+  // search keeps its own: they are sorted once.
+  int sort_interval = D == 1 ? 0 : 100, steps_since_sort = 0;
 };
 
 // Ghosts, neighbours, the materials' P and c (`derive`, over the real particles; it throws
@@ -96,7 +98,8 @@ void update_deviator(ParticleSet<D>& p, std::size_t a, const Tensor<D>& from, co
 template <int D, class Derive>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
              const Boundaries<D>& bc, double dt, Derive&& derive) {
-  if (++w.steps_since_sort >= w.sort_interval) sort_and_evaluate(p, w, prm, bc, derive);
+  if (w.sort_interval > 0 && ++w.steps_since_sort >= w.sort_interval)
+    sort_and_evaluate(p, w, prm, bc, derive);
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;
   const bool strength = p.has_strength();
