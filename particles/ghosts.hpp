@@ -23,10 +23,27 @@ struct Boundaries {
   bool empty() const { return mirror_axes.empty() && periodic.empty(); }
 };
 
-// Maps a real particle that left a periodic strip back into it (mirrors need nothing: a
-// particle's own pressure keeps it off the plane).
+// Returns real particles that crossed a boundary in the last step: one that left a periodic
+// strip comes in from the other side; one that crossed a symmetry plane becomes its own
+// mirror image, its position, velocity, rates and deviator reflected with it (a particle
+// left on the far side would approach its own ghost, which sits at twice its distance from
+// the plane).
 template <int D>
-void wrap_periodic(ParticleSet<D>& p, const Boundaries<D>& bc) {
+void apply_boundaries(ParticleSet<D>& p, Rates<D>& r, const Boundaries<D>& bc) {
+  for (int k : bc.mirror_axes)
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      if (p.x[a][k] >= 0) continue;
+      p.x[a][k] = -p.x[a][k];
+      p.v[a][k] = -p.v[a][k];
+      r.dv[a][k] = -r.dv[a][k];
+      r.dx[a][k] = -r.dx[a][k];
+      if (p.has_strength()) {
+        Vec<D> flip = Vec<D>::Ones();
+        flip[k] = -1;
+        p.S[a] = flip.asDiagonal() * p.S[a] * flip.asDiagonal();
+        if (!r.dS.empty()) r.dS[a] = flip.asDiagonal() * r.dS[a] * flip.asDiagonal();
+      }
+    }
   for (const auto& per : bc.periodic) {
     const double L = per.hi - per.lo;
     for (std::size_t a = 0; a < p.n_real; ++a) {
@@ -62,7 +79,15 @@ void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
   };
   std::vector<Candidate> ghosts;
   std::vector<GhostImage<D>> images;
+  auto near_a_boundary = [&](const Vec<D>& x) {
+    for (int k : bc.mirror_axes)
+      if (x[k] < reach) return true;
+    for (const auto& per : bc.periodic)
+      if (x[per.axis] < per.lo + reach || x[per.axis] >= per.hi - reach) return true;
+    return false;
+  };
   for (std::uint32_t a = 0; a < p.n_real; ++a) {
+    if (!near_a_boundary(p.x[a])) continue;  // most particles: no image at all
     images.assign(1, GhostImage<D>{});  // the identity: the particle itself
     auto position = [&](const GhostImage<D>& g) { return Vec<D>(g.flip.cwiseProduct(p.x[a]) + g.shift); };
     for (int k : bc.mirror_axes) {

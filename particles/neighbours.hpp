@@ -41,7 +41,7 @@ struct CellLevel {
   std::vector<std::uint32_t> start;   // per cell, into `members`; size cells + 1
   std::vector<std::uint32_t> members; // particle indices grouped by cell
   std::vector<double> cell_h_max;     // the largest h of each cell's members
-  Eigen::Array<long, D, 1> occupied_lo, occupied_hi;  // the cells holding members
+  Vec<D> lo, hi;                      // the box of the level's members; the grid starts at lo
 };
 
 // The search's reusable storage: the cell levels and the fixed-stride scratch lists.
@@ -82,21 +82,28 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   std::array<std::size_t, max_levels> members{};
   std::array<double, max_levels> h_max{};
   int n_levels = 1;
+  std::array<Vec<D>, max_levels> box_lo, box_hi;
+  box_lo.fill(Vec<D>::Constant(std::numeric_limits<double>::infinity()));
+  box_hi.fill(Vec<D>::Constant(-std::numeric_limits<double>::infinity()));
   for (std::size_t a = 0; a < n; ++a) {
     const int l = std::min(max_levels - 1, static_cast<int>(std::floor(std::log2(p.h[a] / h_min))));
     s.level_of[a] = l;
     ++members[l];
     h_max[l] = std::max(h_max[l], p.h[a]);
+    box_lo[l] = box_lo[l].cwiseMin(p.x[a]);
+    box_hi[l] = box_hi[l].cwiseMax(p.x[a]);
     n_levels = std::max(n_levels, l + 1);
   }
   s.levels.resize(n_levels);
   for (int l = 0; l < n_levels; ++l) {
     auto& L = s.levels[l];
     L.h_max = h_max[l];
+    L.lo = members[l] ? box_lo[l] : s.lo;
+    L.hi = members[l] ? box_hi[l] : s.lo;
     // A cell of h_max, coarsened where the level is sparse in a large box (particles flying
     // apart) so that empty cells never outnumber the particles by much.
     L.cell = members[l] ? h_max[l] : 1.0;
-    const Vec<D> extent = s.hi - s.lo;
+    const Vec<D> extent = L.hi - L.lo;
     for (;;) {
       double cells = 1;
       for (int k = 0; k < D; ++k) {
@@ -110,20 +117,13 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     for (int k = 0; k < D; ++k) cells *= L.dims[k];
     L.start.assign(static_cast<std::size_t>(cells) + 1, 0);
     L.cell_h_max.assign(static_cast<std::size_t>(cells), 0.0);
-    L.occupied_lo = L.dims;
-    L.occupied_hi.setConstant(-1);
     L.members.resize(members[l]);
   }
   std::vector<std::uint32_t> cell_of(n);
   for (std::size_t a = 0; a < n; ++a) {
     auto& L = s.levels[s.level_of[a]];
     long c = 0;
-    for (int k = D - 1; k >= 0; --k) {
-      const long ck = cell_coord<D>(p.x[a][k], s.lo[k], L.cell, L.dims[k]);
-      L.occupied_lo[k] = std::min(L.occupied_lo[k], ck);
-      L.occupied_hi[k] = std::max(L.occupied_hi[k], ck);
-      c = c * L.dims[k] + ck;
-    }
+    for (int k = D - 1; k >= 0; --k) c = c * L.dims[k] + cell_coord<D>(p.x[a][k], L.lo[k], L.cell, L.dims[k]);
     cell_of[a] = static_cast<std::uint32_t>(c);
     ++L.start[c + 1];
     L.cell_h_max[c] = std::max(L.cell_h_max[c], p.h[a]);
@@ -155,11 +155,11 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
     if (L.members.empty()) continue;
     const double R = ha + L.h_max;
     Eigen::Array<long, D, 1> c0, c1;
-    bool disjoint = false;
-    for (int k = 0; k < D; ++k) {  // the cells within R, clipped to those the level occupies
-      c0[k] = std::max(cell_coord<D>(xa[k] - R, s.lo[k], L.cell, L.dims[k]), L.occupied_lo[k]);
-      c1[k] = std::min(cell_coord<D>(xa[k] + R, s.lo[k], L.cell, L.dims[k]), L.occupied_hi[k]);
-      disjoint = disjoint || c0[k] > c1[k];
+    bool disjoint = false;  // the query box misses the level's members altogether
+    for (int k = 0; k < D; ++k) {
+      disjoint = disjoint || xa[k] + R < L.lo[k] || xa[k] - R > L.hi[k];
+      c0[k] = cell_coord<D>(xa[k] - R, L.lo[k], L.cell, L.dims[k]);
+      c1[k] = cell_coord<D>(xa[k] + R, L.lo[k], L.cell, L.dims[k]);
     }
     if (disjoint) continue;
     // A cell whose box is farther than h_a + its largest h holds no neighbour.
@@ -177,7 +177,7 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
       }
     };
     auto axis_gap2 = [&](int k, long i) {
-      const double g = gap(xa[k], s.lo[k] + static_cast<double>(i) * L.cell, L.cell);
+      const double g = gap(xa[k], L.lo[k] + static_cast<double>(i) * L.cell, L.cell);
       return g * g;
     };
     if constexpr (D == 1) {

@@ -116,11 +116,13 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
     Vec<D> dv = Vec<D>::Zero(), xsph = Vec<D>::Zero();
     Tensor<D> grad_v = Tensor<D>::Zero();
     double drho = 0, work = 0, cond = 0, lap = 0, v_sig = p.c[a];
+    double closest2 = std::numeric_limits<double>::infinity();
     const StrengthParams* str = strength ? strength_of(prm, p.material[a]) : nullptr;
     for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
       const std::uint32_t b = nl.index[k];
       const Vec<D> rab = p.x[a] - p.x[b];
       const double r2 = rab.squaredNorm();
+      closest2 = std::min(closest2, r2);
       const double h_ab = 0.5 * (p.h[a] + p.h[b]);
       const double dist = std::sqrt(r2);
       const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
@@ -168,6 +170,7 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
     r.de[a] = work + cond;
     r.lap_e[a] = lap;
     r.v_sig[a] = v_sig;
+    r.closest[a] = std::sqrt(closest2);
     if (str) r.dS[a] = deviatoric_rate<D>(grad_v, p.S[a], str->G);
   }
 }

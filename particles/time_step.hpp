@@ -46,7 +46,6 @@ template <int D, class Derive>
 void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
               const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
-  wrap_periodic(p, bc);
   derive(p);
   double h_max = 0;
   for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
@@ -151,6 +150,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a)
     p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
+  apply_boundaries(p, w.rates, bc);
   refresh_ghosts(p);
 }
 

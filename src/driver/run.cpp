@@ -164,6 +164,7 @@ void set_reaction_figures(io::Json& s, const RunConfig& cfg, const std::optional
 // Figures of a 2D/3D run: neighbours per particle and the closest approach of two particles.
 struct GeometryFigures {
   double neighbours_mean = 0, min_pair_over_dx = 0, min_pair_t = 0;
+  std::string min_pair_where;
 };
 
 io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOutcome& outcome,
@@ -191,6 +192,7 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
     io::Json pair(io::Json::Object{});
     pair.set("min_over_dx", geo.min_pair_over_dx);
     pair.set("t_us", geo.min_pair_t);
+    pair.set("particle", geo.min_pair_where);
     s.set("pairing", std::move(pair));
   }
   set_reaction_figures(s, cfg, reaction);
@@ -208,16 +210,13 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
 struct PairingCheck {
   double min_ratio = std::numeric_limits<double>::infinity();
   double t = 0;
+  std::string where;  // the particle, its position and material
 };
 
-template <int D>
-double min_pair_distance(const sph::ParticleSet<D>& p, const sph::NeighbourList& nl) {
-  double d2 = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(min : d2)
-  for (std::size_t a = 0; a < nl.particles(); ++a)
-    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k)
-      d2 = std::min(d2, (p.x[a] - p.x[nl.index[k]]).squaredNorm());
-  return std::sqrt(d2);
+// The real particle closest to a neighbour at the last evaluation (the pair loop keeps
+// each particle's nearest-neighbour distance).
+std::size_t closest_particle(const std::vector<double>& closest) {
+  return static_cast<std::size_t>(std::min_element(closest.begin(), closest.end()) - closest.begin());
 }
 
 template <int D>
@@ -324,8 +323,12 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
         }
       }
       if constexpr (D > 1) {
-        const double ratio = min_pair_distance(p, work.neighbours) / dx0;
-        if (ratio < pairing.min_ratio) pairing = {ratio, t};
+        const std::size_t a = closest_particle(work.rates.closest);
+        const double ratio = work.rates.closest[a] / dx0;
+        if (ratio < pairing.min_ratio)
+          pairing = {ratio, t,
+                     fmt::format("id {} (material {}) at x = {} mm", p.id[a], p.material[a],
+                                 vector_text<D>(p.x[a]))};
       }
       particle_time += dt * static_cast<double>(p.n_real);
       gauges.sample(p, t);
@@ -357,7 +360,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
                     relative(end.momentum, start.momentum, std::abs(start.momentum)),
                     relative(end.energy, start.energy, start.kinetic)};
   const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
-  const GeometryFigures geo{work.neighbours.mean(), pairing.min_ratio, pairing.t};
+  const GeometryFigures geo{work.neighbours.mean(), pairing.min_ratio, pairing.t, pairing.where};
   dir.write("summary.json", summary_json(deck, cfg, outcome, t, p.n_real, particles_mean,
                                          reaction, drift, geo)
                                 .dump());
