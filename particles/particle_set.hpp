@@ -38,6 +38,9 @@ struct ParticleSet {
   std::vector<double> P, c;
   // burn fraction of reactive materials; empty when the scene has no reaction
   std::vector<double> F;
+  // 1 where the material has failed in tension (it then carries neither tension nor shear);
+  // empty when no material has a tensile limit
+  std::vector<std::uint8_t> failed;
   // a particle's label from its creation: it follows the particle through every reordering
   std::vector<std::uint32_t> id;
 
@@ -61,6 +64,7 @@ struct ParticleSet {
     v.resize(n, Vec<D>::Zero());
     for (auto* a : {&rho, &e, &alpha, &lambda, &m, &h, &P, &c}) a->resize(n, 0.0);
     if (!F.empty()) F.resize(n, 0.0);
+    if (!failed.empty()) failed.resize(n, 0);
     if (has_strength()) {
       S.resize(n, Tensor<D>::Zero());
       eps_p.resize(n, 0.0);
@@ -93,6 +97,7 @@ struct ParticleSet {
     material[k] = material[o];
     id[k] = id[o];
     if (!F.empty()) F[k] = F[o];
+    if (!failed.empty()) failed[k] = failed[o];
     if (has_strength()) {
       S[k] = g.flip.asDiagonal() * S[o] * g.flip.asDiagonal();
       eps_p[k] = eps_p[o];
@@ -110,6 +115,7 @@ struct ParticleSet {
     apply(x); apply(v);
     for (auto* a : {&rho, &e, &alpha, &lambda, &m, &h, &P, &c, &F, &eps_p}) apply(*a);
     apply(S);
+    apply(failed);
     apply(material);
     apply(id);
   }

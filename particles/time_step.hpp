@@ -89,6 +89,10 @@ void update_deviator(ParticleSet<D>& p, std::size_t a, const Tensor<D>& from, co
                      double dt, const SphParams& prm, bool book) {
   const StrengthParams* str = strength_of(prm, p.material[a]);
   if (!str) return;
+  if (!p.failed.empty() && p.failed[a]) {  // torn material has no shear strength
+    p.S[a].setZero();
+    return;
+  }
   p.S[a] = from + dt * dS;
   const double d_eps = radial_return<D>(p.S[a], str->flow_stress(p.eps_p[a]), str->G);
   if (book) p.eps_p[a] += d_eps;

@@ -53,9 +53,9 @@ std::vector<KeySpec> make_schema() {
                      "flyer strength: none (hydrodynamic), or elastic-plastic Kapton fitted to "
                      "DuPont's tensile curve (docs/strength.md)"));
   s.push_back({"flyer.spall_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
-               "the flyer's spall strength: it carries no tension beyond P = -spall_GPa; "
-               "default 0.231 (DuPont's ultimate tensile strength) with flyer.strength = "
-               "kapton_dupont, unlimited without"});
+               "the flyer's spall strength: Kapton torn beyond P = -spall_GPa has failed and "
+               "carries no tension or shear from then on; default 0.231 (DuPont's ultimate "
+               "tensile strength) with flyer.strength = kapton_dupont, unlimited without"});
   s.push_back(choice("pellet.material", "hns4", {"hns4"}, "pellet material (HNS-IV, rho0 = 1.6)"));
   s.push_back(num("pellet.length_mm", 2.0, 0, 1e3, "pellet length along the flyer's path (mm)",
                   true));

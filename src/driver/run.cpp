@@ -62,6 +62,8 @@ io::SnapshotData snapshot_of(const sph::ParticleSet<D>& p, double t) {
                {"alpha", real(p.alpha)},     {"lambda", real(p.lambda)},
                {"smoothing_length", real(p.h)}, {"mass", real(p.m)}};
   if (!p.F.empty()) s.scalars.push_back({"burn_fraction", real(p.F)});
+  if (!p.failed.empty())
+    s.scalars.push_back({"failed", std::vector<double>(p.failed.begin(), p.failed.begin() + static_cast<long>(s.n))});
   if (p.has_strength()) {
     std::vector<double> s_eq(s.n);
     for (std::size_t a = 0; a < s.n; ++a) s_eq[a] = std::sqrt(3.0 * sph::second_invariant<D>(p.S[a]));
@@ -162,9 +164,53 @@ void set_reaction_figures(io::Json& s, const RunConfig& cfg, const std::optional
 
 // summary.json of DESIGN.md's run directory.
 // Figures of a 2D/3D run: neighbours per particle and the closest approach of two particles.
+// The real particle closest to a neighbour at the last evaluation (the pair loop keeps
+// each particle's nearest-neighbour distance), among all, and among the intact ones (torn
+// flyer fragments fly through each other at zero pressure: interpenetration, not pairing).
+std::size_t closest_particle(const std::vector<double>& closest, const std::vector<std::uint8_t>& failed,
+                             bool intact_only) {
+  std::size_t best = 0;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < closest.size(); ++a)
+    if (closest[a] < d && !(intact_only && !failed.empty() && failed[a])) {
+      d = closest[a];
+      best = a;
+    }
+  return best;
+}
+
+// The smallest distance between two particles over the initial spacing, and its pair
+// (real or ghost); pairing at free edges shows as a value well below 1.
+struct PairingCheck {
+  double min_ratio = std::numeric_limits<double>::infinity();
+  double t = 0;
+  std::string where;  // the particle, its position and material
+
+  template <int D>
+  void update(const sph::ParticleSet<D>& p, const std::vector<double>& closest, double dx0,
+              double t_now, bool intact_only) {
+    const std::size_t a = closest_particle(closest, p.failed, intact_only);
+    if (!(closest[a] / dx0 < min_ratio)) return;
+    min_ratio = closest[a] / dx0;
+    t = t_now;
+    where = fmt::format("id {} (material {}{}) at x = {} mm", p.id[a], p.material[a],
+                        !p.failed.empty() && p.failed[a] ? ", failed" : "", vector_text<D>(p.x[a]));
+  }
+};
+
+io::Json pairing_json(const PairingCheck& c) {
+  io::Json j(io::Json::Object{});
+  j.set("min_over_dx", c.min_ratio);
+  j.set("t_us", c.t);
+  j.set("particle", c.where);
+  return j;
+}
+
+
 struct GeometryFigures {
-  double neighbours_mean = 0, min_pair_over_dx = 0, min_pair_t = 0;
-  std::string min_pair_where;
+  double neighbours_mean = 0;
+  const PairingCheck* all = nullptr;     // every particle
+  const PairingCheck* intact = nullptr;  // particles that have not failed
 };
 
 io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOutcome& outcome,
@@ -189,11 +235,8 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   s.set("threads", static_cast<long>(cfg.threads));
   s.set("neighbours_mean", geo.neighbours_mean);
   if (cfg.scene.dimension > 1) {
-    io::Json pair(io::Json::Object{});
-    pair.set("min_over_dx", geo.min_pair_over_dx);
-    pair.set("t_us", geo.min_pair_t);
-    pair.set("particle", geo.min_pair_where);
-    s.set("pairing", std::move(pair));
+    s.set("pairing", pairing_json(*geo.all));
+    s.set("pairing_intact", pairing_json(*geo.intact));
   }
   set_reaction_figures(s, cfg, reaction);
   io::Json d(io::Json::Object{});
@@ -203,20 +246,6 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   s.set("drift", std::move(d));
   s.set("exit", outcome.exit);
   return s;
-}
-
-// The smallest distance between two particles over the initial spacing, and its pair
-// (real or ghost); pairing at free edges shows as a value well below 1.
-struct PairingCheck {
-  double min_ratio = std::numeric_limits<double>::infinity();
-  double t = 0;
-  std::string where;  // the particle, its position and material
-};
-
-// The real particle closest to a neighbour at the last evaluation (the pair loop keeps
-// each particle's nearest-neighbour distance).
-std::size_t closest_particle(const std::vector<double>& closest) {
-  return static_cast<std::size_t>(std::min_element(closest.begin(), closest.end()) - closest.begin());
 }
 
 template <int D>
@@ -281,7 +310,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
   sph::StepWorkspace<D> work;
   const sph::Boundaries<D>& bc = scene.boundaries;
   auto derive = [&scene](Particles& q) { scene.materials.derive(q); };
-  PairingCheck pairing;
+  PairingCheck pairing, pairing_intact;
   const double dx0 = cfg.scene.dx;
   const Totals start = totals(p);
   RunOutcome outcome;
@@ -323,12 +352,8 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
         }
       }
       if constexpr (D > 1) {
-        const std::size_t a = closest_particle(work.rates.closest);
-        const double ratio = work.rates.closest[a] / dx0;
-        if (ratio < pairing.min_ratio)
-          pairing = {ratio, t,
-                     fmt::format("id {} (material {}) at x = {} mm", p.id[a], p.material[a],
-                                 vector_text<D>(p.x[a]))};
+        pairing.update(p, work.rates.closest, dx0, t, false);
+        pairing_intact.update(p, work.rates.closest, dx0, t, true);
       }
       particle_time += dt * static_cast<double>(p.n_real);
       gauges.sample(p, t);
@@ -360,7 +385,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
                     relative(end.momentum, start.momentum, std::abs(start.momentum)),
                     relative(end.energy, start.energy, start.kinetic)};
   const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
-  const GeometryFigures geo{work.neighbours.mean(), pairing.min_ratio, pairing.t, pairing.where};
+  const GeometryFigures geo{work.neighbours.mean(), &pairing, &pairing_intact};
   dir.write("summary.json", summary_json(deck, cfg, outcome, t, p.n_real, particles_mean,
                                          reaction, drift, geo)
                                 .dump());

@@ -157,7 +157,10 @@ FlyerScene<D> make_flyer_scene(const RunConfig& c) {
   s.n_pellet = fill_box<D>(p, lo, hi, sc.dx, pellet);
   p.n_real = p.size();
   s.boundaries = make_boundaries<D>(sc);
-  if (sc.flyer_spall > 0) s.materials.flyer_spall = sc.flyer_spall;
+  if (sc.flyer_spall > 0) {
+    s.materials.flyer_spall = sc.flyer_spall;
+    p.failed.assign(p.size(), 0);
+  }
   if (sc.flyer_strength) {
     p.enable_strength();
     s.materials.strength.assign(2, sph::StrengthParams{});

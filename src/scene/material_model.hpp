@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -26,21 +27,22 @@ struct MaterialModel {
   materials::HnsEos pellet;
   // Per material; inactive (G = 0) or absent: no strength.
   std::vector<sph::StrengthParams> strength;
-  // The flyer's spall strength (GPa): it carries no tension beyond it, P >= -spall (a
-  // pressure cutoff: material torn apart at the flyer's edges stops pulling).
+  // The flyer's spall strength (GPa). Kapton torn in tension beyond it (P < -spall) has
+  // failed for good: from then on it carries no tension (P >= 0) and no shear, and its
+  // fragments fly apart, meeting again only in compression.
   double flyer_spall = std::numeric_limits<double>::infinity();
 
-  // The flyer's P and c^2. At the cutoff, c^2 = dP/drho at fixed P in the energy term,
-  // dG/drho + e dK/drho + (P/rho^2) K with P the cutoff; once the fragments expand so far
-  // that this turns negative (below 13 % of rho0 for the 0.231 GPa cutoff), the cold
-  // curve's dG/drho + e dK/drho, their compressibility if they met again.
-  materials::PressureSound flyer_state(double rho, double e) const {
+  // The flyer's P and c^2; marks `failed` when the tension exceeds the spall strength. A
+  // failed particle in tension is at P = 0, where c^2 = dG/drho + e dK/drho (the cold
+  // curve's stiffness, positive in tension on the linear branch).
+  materials::PressureSound flyer_state(double rho, double e, std::uint8_t* failed) const {
     materials::PressureSound s = materials::state(flyer, rho, e);
-    if (!(s.P < -flyer_spall)) return s;
+    if (!failed) return s;
+    if (s.P < -flyer_spall) *failed = 1;
+    if (!*failed || s.P >= 0) return s;
     const materials::EosTerms t = materials::terms(flyer, rho);
-    const double stiff = t.dG_drho + e * t.dK_drho;
-    s.P = -flyer_spall;
-    s.c2 = std::max(stiff + s.P / (rho * rho) * t.K, stiff);
+    s.P = 0;
+    s.c2 = t.dG_drho + e * t.dK_drho;
     return s;
   }
 
@@ -57,7 +59,7 @@ struct MaterialModel {
       materials::PressureSound s;
       try {
         const double F = p.F.empty() ? 0.0 : p.F[a];
-        s = p.material[a] == kKapton ? flyer_state(p.rho[a], p.e[a])
+        s = p.material[a] == kKapton ? flyer_state(p.rho[a], p.e[a], p.failed.empty() ? nullptr : &p.failed[a])
                                      : materials::mixture_state(pellet, p.rho[a], p.e[a], F);
       } catch (const std::exception& e) {  // a density outside the EOS's domain
         record_failure(bad, why, a, e.what());
