@@ -27,7 +27,9 @@ struct Boundaries {
 // strip comes in from the other side; one that crossed a symmetry plane becomes its own
 // mirror image, its position, velocity, rates and deviator reflected with it (a particle
 // left on the far side would approach its own ghost, which sits at twice its distance from
-// the plane).
+// the plane). The pair forces stored for the next step's energy closure keep the old side
+// for that one step: an energy error of one particle-step per crossing, which is rare (the
+// ghost's pressure pushes particles off the plane).
 template <int D>
 void apply_boundaries(ParticleSet<D>& p, Rates<D>& r, const Boundaries<D>& bc) {
   for (int k : bc.mirror_axes)

@@ -107,6 +107,26 @@ TEST(Ghosts, PeriodicImagesShiftByThePeriod) {
   EXPECT_THROW(make_ghosts(p, bc, 0.1), std::runtime_error);  // would need second images
 }
 
+TEST(Ghosts, ParticlesCrossingASymmetryPlaneAreReflected) {
+  ParticleSet<2> p;
+  p.resize(2);
+  p.n_real = 2;
+  p.x[0] = Vec<2>(0.5, -0.01);
+  p.v[0] = Vec<2>(1.0, -2.0);
+  p.x[1] = Vec<2>(1.2, 0.3);  // leaves the periodic strip [0, 1) along x
+  Rates<2> r;
+  r.resize(2, 2, 0, false);
+  r.dv[0] = Vec<2>(3.0, -4.0);
+  Boundaries<2> bc;
+  bc.mirror_axes = {1};
+  bc.periodic = {{0, 0.0, 1.0}};
+  apply_boundaries(p, r, bc);
+  EXPECT_EQ(p.x[0], Vec<2>(0.5, 0.01));
+  EXPECT_EQ(p.v[0], Vec<2>(1.0, 2.0));
+  EXPECT_EQ(r.dv[0], Vec<2>(3.0, 4.0));
+  EXPECT_DOUBLE_EQ(p.x[1][0], 0.2);
+}
+
 // Rates are sums each particle gathers in a fixed order: bitwise the same on any number of
 // threads.
 TEST(Rates, IndependentOfTheThreadCount) {
