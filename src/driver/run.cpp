@@ -209,6 +209,11 @@ io::Json pairing_json(const PairingCheck& c) {
 
 struct GeometryFigures {
   double neighbours_mean = 0;
+  // At the end: the closest pair over dx, and how many particles have a neighbour within
+  // 0.2 dx (pairs that persist, as the tensile instability makes them, rather than
+  // particles passing through one another).
+  double end_closest_over_dx = 0;
+  long end_close_particles = 0;
   const PairingCheck* all = nullptr;     // every particle
   const PairingCheck* intact = nullptr;  // particles that have not failed
 };
@@ -237,6 +242,10 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   if (cfg.scene.dimension > 1) {
     s.set("pairing", pairing_json(*geo.all));
     s.set("pairing_intact", pairing_json(*geo.intact));
+    io::Json end(io::Json::Object{});
+    end.set("closest_over_dx", geo.end_closest_over_dx);
+    end.set("close_particles", geo.end_close_particles);  // nearer than 0.2 dx
+    s.set("pairing_at_end", std::move(end));
   }
   set_reaction_figures(s, cfg, reaction);
   io::Json d(io::Json::Object{});
@@ -385,7 +394,13 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
                     relative(end.momentum, start.momentum, std::abs(start.momentum)),
                     relative(end.energy, start.energy, start.kinetic)};
   const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
-  const GeometryFigures geo{work.neighbours.mean(), &pairing, &pairing_intact};
+  GeometryFigures geo{work.neighbours.mean(), 0.0, 0, &pairing, &pairing_intact};
+  if (!work.rates.closest.empty()) {
+    geo.end_closest_over_dx =
+        *std::min_element(work.rates.closest.begin(), work.rates.closest.end()) / dx0;
+    geo.end_close_particles = std::count_if(work.rates.closest.begin(), work.rates.closest.end(),
+                                            [dx0](double d) { return d < 0.2 * dx0; });
+  }
   dir.write("summary.json", summary_json(deck, cfg, outcome, t, p.n_real, particles_mean,
                                          reaction, drift, geo)
                                 .dump());
