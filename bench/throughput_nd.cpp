@@ -155,6 +155,7 @@ void BM_NeighboursGradedH(benchmark::State& st) {
   auto p = graded_lattice<D>(range, D == 2 ? 40000 : 60000);
   sph::NeighbourSearch<D> s;
   sph::NeighbourList nl;
+  sph::build_neighbours(p, s, nl);  // the first search sizes the scratch lists
   for (auto _ : st) sph::build_neighbours(p, s, nl);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(p.n_real));
   st.counters["particles"] = static_cast<double>(p.n_real);
