@@ -112,16 +112,16 @@ void BM_Materials(benchmark::State& st) {
 }
 BENCHMARK(BM_Materials<2>)->Unit(benchmark::kMillisecond);
 
-// A lattice whose spacing grows smoothly by a factor `range` along x (h = 1.5 spacing), as
-// adaptive resolution will make it, against the uniform one (range 1): the neighbour lists
-// per particle should cost about the same.
+// A jittered lattice whose spacing grows smoothly by a factor `range` along x (h = 1.5
+// spacing), as adaptive resolution will make it, against the uniform one (range 1): the
+// neighbour lists per particle should cost about the same.
 template <int D>
-sph::ParticleSet<D> graded_lattice(double range, std::size_t target) {
+sph::ParticleSet<D> graded_lattice(double range, double jitter_amplitude, std::size_t target) {
   sph::ParticleSet<D> p;
   const double dx0 = std::pow(1.0 / static_cast<double>(target), 1.0 / D);
   double x = 0;
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  std::uniform_real_distribution<double> jitter(-jitter_amplitude, jitter_amplitude);
   while (x < 1.0) {
     const double dx = dx0 * (1.0 + (range - 1.0) * x) / (range > 1 ? 0.5 * (1 + range) : 1.0);
     const long n = std::max(1L, std::lround(1.0 / dx));
@@ -152,7 +152,8 @@ template <int D>
 void BM_NeighboursGradedH(benchmark::State& st) {
   omp_set_num_threads(1);
   const double range = static_cast<double>(st.range(0));
-  auto p = graded_lattice<D>(range, D == 2 ? 40000 : 60000);
+  const double jitter = 0.01 * static_cast<double>(st.range(1));
+  auto p = graded_lattice<D>(range, jitter, D == 2 ? 40000 : 60000);
   sph::NeighbourSearch<D> s;
   sph::NeighbourList nl;
   sph::build_neighbours(p, s, nl);  // the first search sizes the scratch lists
@@ -162,8 +163,11 @@ void BM_NeighboursGradedH(benchmark::State& st) {
   st.counters["neighbours"] = nl.mean();
   st.counters["levels"] = static_cast<double>(s.levels.size());
 }
-BENCHMARK(BM_NeighboursGradedH<2>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighboursGradedH<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+// Args: the range of h, and the jitter of the positions in % of the spacing (5: a near
+// lattice, whose regular cell occupancy the branch predictor learns; 40: disordered, as
+// particles are after some flow).
+BENCHMARK(BM_NeighboursGradedH<2>)->Args({1, 5})->Args({4, 5})->Args({1, 40})->Args({4, 40})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighboursGradedH<3>)->Args({1, 5})->Args({4, 5})->Args({1, 40})->Args({4, 40})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
