@@ -49,7 +49,8 @@ template <int D>
 struct NeighbourSearch {
   std::vector<CellLevel<D>> levels;
   std::vector<int> level_of;
-  Vec<D> lo, hi;
+  std::vector<std::uint32_t> cell_of;             // each particle's cell in its level
+  std::vector<std::vector<std::uint32_t>> cursor;  // per level and cell, the next free slot
   std::size_t capacity = 16 * (1 << D);  // entries per particle in the scratch
   std::vector<std::uint32_t> scratch, count;
   // 1D: all particles in x order (kept from one search to the next: nearly sorted), and
@@ -69,14 +70,7 @@ long cell_coord(double x, double lo, double cell, long dim) {
 template <int D>
 void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   const std::size_t n = p.size();
-  s.lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
-  s.hi = -s.lo;
-  double h_min = std::numeric_limits<double>::infinity();
-  for (std::size_t a = 0; a < n; ++a) {
-    s.lo = s.lo.cwiseMin(p.x[a]);
-    s.hi = s.hi.cwiseMax(p.x[a]);
-    h_min = std::min(h_min, p.h[a]);
-  }
+  const double h_min = n ? *std::min_element(p.h.begin(), p.h.end()) : 1.0;
   constexpr int max_levels = 8;  // a factor 2 apart: h over a factor 128
   s.level_of.resize(n);
   std::array<std::size_t, max_levels> members{};
@@ -98,8 +92,8 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   for (int l = 0; l < n_levels; ++l) {
     auto& L = s.levels[l];
     L.h_max = h_max[l];
-    L.lo = members[l] ? box_lo[l] : s.lo;
-    L.hi = members[l] ? box_hi[l] : s.lo;
+    L.lo = members[l] ? box_lo[l] : Vec<D>::Zero();  // an empty level: one empty cell
+    L.hi = members[l] ? box_hi[l] : Vec<D>::Zero();
     // A cell of h_max, coarsened where the level is sparse in a large box (particles flying
     // apart) so that empty cells never outnumber the particles by much.
     L.cell = members[l] ? h_max[l] : 1.0;
@@ -119,7 +113,8 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     L.cell_h_max.assign(static_cast<std::size_t>(cells), 0.0);
     L.members.resize(members[l]);
   }
-  std::vector<std::uint32_t> cell_of(n);
+  auto& cell_of = s.cell_of;
+  cell_of.resize(n);
   for (std::size_t a = 0; a < n; ++a) {
     auto& L = s.levels[s.level_of[a]];
     long c = 0;
@@ -129,7 +124,8 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     L.cell_h_max[c] = std::max(L.cell_h_max[c], p.h[a]);
   }
   for (auto& L : s.levels) std::partial_sum(L.start.begin(), L.start.end(), L.start.begin());
-  std::vector<std::vector<std::uint32_t>> cursor(s.levels.size());
+  auto& cursor = s.cursor;
+  cursor.resize(s.levels.size());
   for (std::size_t l = 0; l < s.levels.size(); ++l)
     cursor[l].assign(s.levels[l].start.begin(), s.levels[l].start.end() - 1);
   for (std::size_t a = 0; a < n; ++a) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "particles/lattice.hpp"
 #include "src/materials/strength.hpp"
 
 namespace ignis {
@@ -34,31 +35,14 @@ void add_particle(sph::ParticleSet<D>& p, const sph::Vec<D>& x, double mass, con
   p.material[a] = f.material;
 }
 
-// A box [lo, hi) filled with a lattice of about spacing dx, particles half a spacing in from
-// the faces, each carrying the mass of its lattice cell.
+// A box [lo, hi) filled with a lattice of about spacing dx, each particle carrying the mass
+// of its lattice cell.
 template <int D>
 std::size_t fill_box(sph::ParticleSet<D>& p, const sph::Vec<D>& lo, const sph::Vec<D>& hi,
                      double dx, const Fill& f) {
-  Eigen::Array<long, D, 1> n;
-  sph::Vec<D> step;
-  double cell = 1;
-  long total = 1;
-  for (int k = 0; k < D; ++k) {
-    n[k] = std::max(1L, std::lround((hi[k] - lo[k]) / dx));
-    step[k] = (hi[k] - lo[k]) / static_cast<double>(n[k]);
-    cell *= step[k];
-    total *= n[k];
-  }
-  for (long q = 0; q < total; ++q) {
-    sph::Vec<D> x;
-    long rest = q;
-    for (int k = 0; k < D; ++k) {
-      x[k] = lo[k] + (static_cast<double>(rest % n[k]) + 0.5) * step[k];
-      rest /= n[k];
-    }
-    add_particle(p, x, f.rho * cell, f);
-  }
-  return static_cast<std::size_t>(total);
+  const sph::Lattice<D> l = sph::lattice<D>(lo, hi, dx);
+  for (const auto& x : l.x) add_particle(p, x, f.rho * l.cell_volume, f);
+  return l.x.size();
 }
 
 // A 2D flyer curved about a centre behind it: a circular shell of thickness d whose

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "particles/lattice.hpp"
 #include "particles/time_step.hpp"
 #include "src/materials/eos.hpp"
 #include "src/verification/riemann.hpp"
@@ -53,38 +54,17 @@ struct GasRun {
   }
 };
 
-// The cells of a lattice of spacing dx over [lo, hi), centres half a spacing in.
 template <int D>
-std::vector<sph::Vec<D>> lattice(const sph::Vec<D>& lo, const sph::Vec<D>& hi, double dx) {
-  Eigen::Array<long, D, 1> n;
-  long total = 1;
-  for (int k = 0; k < D; ++k) {
-    n[k] = std::max(1L, std::lround((hi[k] - lo[k]) / dx));
-    total *= n[k];
-  }
-  std::vector<sph::Vec<D>> x(static_cast<std::size_t>(total));
-  for (long q = 0; q < total; ++q) {
-    long rest = q;
-    for (int k = 0; k < D; ++k) {
-      x[q][k] = lo[k] + (static_cast<double>(rest % n[k]) + 0.5) * (hi[k] - lo[k]) / n[k];
-      rest /= n[k];
-    }
-  }
-  return x;
-}
-
-template <int D>
-void add_gas(GasRun<D>& r, const std::vector<sph::Vec<D>>& x, double cell_volume, double h,
-             double rho, double e) {
+void add_gas(GasRun<D>& r, const sph::Lattice<D>& l, double h, double rho, double e) {
   auto& p = r.p;
   const std::size_t first = p.size();
-  p.resize(first + x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
+  p.resize(first + l.x.size());
+  for (std::size_t k = 0; k < l.x.size(); ++k) {
     const std::size_t a = first + k;
-    p.x[a] = x[k];
+    p.x[a] = l.x[k];
     p.rho[a] = rho;
     p.e[a] = e;
-    p.m[a] = rho * cell_volume;
+    p.m[a] = rho * l.cell_volume;
     p.h[a] = h;
   }
   p.n_real = p.size();
@@ -106,11 +86,11 @@ GasRun<D> make_sod(double dx, int layers, double coarsen, double h_over_dx = 1.5
   sph::Vec<D> lo = sph::Vec<D>::Zero(), hi = sph::Vec<D>::Constant(width);
   lo[0] = -1.0;
   hi[0] = 0.0;
-  add_gas(r, lattice<D>(lo, hi, dx), std::pow(dx, D), h_over_dx * dx, 1.0, 1.0 / (g1 * 1.0));
+  add_gas(r, sph::lattice<D>(lo, hi, dx), h_over_dx * dx, 1.0, 1.0 / (g1 * 1.0));
   const double dx_r = coarsen * dx;
   lo[0] = 0.0;
   hi[0] = 1.0;
-  add_gas(r, lattice<D>(lo, hi, dx_r), std::pow(dx_r, D), h_over_dx * dx_r, 0.125,
+  add_gas(r, sph::lattice<D>(lo, hi, dx_r), h_over_dx * dx_r, 0.125,
           0.1 / (g1 * 0.125));
   r.prm.h_eta = h_over_dx;
   r.prm.h_max = h_cap * h_over_dx * std::max(dx, dx_r);  // the free ends expand into vacuum
@@ -144,11 +124,11 @@ inline GasRun<3> make_sedov(int n, bool octant, double h_over_dx) {
   r.gas.gamma = 5.0 / 3.0;
   const double dx = 1.0 / n, w = 0.1;
   const sph::Vec<3> lo = sph::Vec<3>::Constant(octant ? 0.0 : -0.5), hi = sph::Vec<3>::Constant(0.5);
-  const auto x = lattice<3>(lo, hi, dx);
-  add_gas(r, x, dx * dx * dx, h_over_dx * dx, 1.0, 0.0);
+  const sph::Lattice<3> l = sph::lattice<3>(lo, hi, dx);
+  add_gas(r, l, h_over_dx * dx, 1.0, 0.0);
   const double norm = 1.0 / (std::pow(std::numbers::pi, 1.5) * w * w * w);
-  for (std::size_t a = 0; a < x.size(); ++a)
-    r.p.e[a] = norm * std::exp(-x[a].squaredNorm() / (w * w)) + 1e-8;
+  for (std::size_t a = 0; a < l.x.size(); ++a)
+    r.p.e[a] = norm * std::exp(-l.x[a].squaredNorm() / (w * w)) + 1e-8;
   for (int k = 0; k < 3; ++k) {
     if (octant) r.bc.mirror_axes.push_back(k);
     else r.bc.periodic.push_back({k, -0.5, 0.5});
