@@ -100,27 +100,30 @@ snapshots = false
 )";
 
 // The half domain's mirror ghosts are the full domain's other half: the axis gauges agree
-// to the growth of round-off (1e-9 of the peak when written).
+// to the growth of round-off (identical when written; 1e-9 of the peak allows other
+// summation orders).
 TEST(Flyer2D, HalfDomainMatchesTheFullDomain) {
   const std::string half = test::fresh_dir("half"), full = test::fresh_dir("full");
   ASSERT_EQ(test::run_deck(kSmallFlyer2D, {"domain.symmetry=half"}, half).exit_code, 0);
   ASSERT_EQ(test::run_deck(kSmallFlyer2D, {"domain.symmetry=full"}, full).exit_code, 0);
   const double diff = max_gauge_difference(gauges(half), gauges(full));
   std::printf("half vs full domain: %.3e of the peak\n", diff);
-  EXPECT_LT(diff, 1e-6);
+  EXPECT_LT(diff, 1e-9);
   EXPECT_EQ(summary(half).at("steps").number(), summary(full).at("steps").number());
 }
 
 // Mass exactly, momentum along the path and energy to round-off: the pair terms are
 // antisymmetric and the energy is closed with the work at time-centred velocities; the
-// mirror planes do no work and exert no force along x.
+// mirror planes do no work and exert no force along x. Measured when written: momentum
+// 2.9e-15 (2D) and 7.7e-16 (3D), energy 1.0e-14 in both; the bounds leave 100x for the
+// round-off of other compilers and thread counts.
 TEST(Flyer2D, ConservesMomentumAndEnergyWithSymmetryPlanes) {
   const std::string dir = test::fresh_dir("conserve_2d");
   ASSERT_EQ(test::run_deck(kSmallFlyer2D, {"domain.symmetry=half", "flyer.strength=kapton_dupont"}, dir).exit_code, 0);
   const auto s = summary(dir);
   EXPECT_LT(s.at("drift").at("mass").number(), 1e-14);
-  EXPECT_LT(s.at("drift").at("momentum").number(), 1e-12);
-  EXPECT_LT(s.at("drift").at("energy").number(), 1e-10);
+  EXPECT_LT(s.at("drift").at("momentum").number(), 1e-13);
+  EXPECT_LT(s.at("drift").at("energy").number(), 1e-12);
 }
 
 TEST(Flyer3D, ConservesMomentumAndEnergy) {
@@ -133,9 +136,11 @@ TEST(Flyer3D, ConservesMomentumAndEnergy) {
                 .exit_code,
             0);
   const auto s = summary(dir);
-  EXPECT_LT(s.at("drift").at("momentum").number(), 1e-12);
-  EXPECT_LT(s.at("drift").at("energy").number(), 1e-10);
-  EXPECT_GT(s.at("neighbours_mean").number(), 60.0);  // 3D: ~113 inside, fewer at faces
+  EXPECT_LT(s.at("drift").at("momentum").number(), 1e-13);
+  EXPECT_LT(s.at("drift").at("energy").number(), 1e-12);
+  // 3D: 113 inside a lattice (4/3 pi 3^3), fewer at the free faces of this small box (78.5)
+  EXPECT_GT(s.at("neighbours_mean").number(), 70.0);
+  EXPECT_LT(s.at("neighbours_mean").number(), 113.1);
 }
 
 // The curved flyer of section 6.3: the flat flyer's thickness and mass, its mid-surface an

@@ -71,8 +71,8 @@ TEST(Sod, ThreeDimensionalTubeAgainstTheExactRiemannSolution) {
 
 // SPH-EXA's Sedov set-up at n = 30 (dx = 1/30), the octant with three symmetry planes
 // (3,375 particles), to t = 0.05: R = xi0 (E t^2 / rho)^(1/5) = 0.3475. The SPH density peak
-// sits behind the exact shock by about one h (the kernel's half-width): its radius must be
-// within [R - 2h, R]. L1 over all particles was 0.112 when written (SPH-EXA reports 0.090
+// sits behind the exact shock, where the kernel smears it (0.26 h behind, in bins of 0.2 h,
+// when written): its radius must be within [R - h, R]. L1 over all particles was 0.112 when written (SPH-EXA reports 0.090
 // at n = 50); bound 0.14. Energy is conserved with the mirrors to round-off.
 TEST(Sedov, BlastAgainstTheSimilaritySolution) {
   auto r = make_sedov(30, true, 1.45);
@@ -91,7 +91,7 @@ TEST(Sedov, BlastAgainstTheSimilaritySolution) {
     e1 += r.p.m[a] * (r.p.e[a] + 0.5 * r.p.v[a].squaredNorm());
   std::printf("Sedov: R = %.4f, SPH peak at %.4f (h = %.4f), peak rho %.3f, L1 %.4f, energy drift %.2e\n",
               R, r_peak, h, profile[peak], l1, e1 / e0 - 1);
-  EXPECT_GT(r_peak, R - 2 * h);
+  EXPECT_GT(r_peak, R - h);
   EXPECT_LT(r_peak, R);
   EXPECT_LT(l1, 0.14);
   EXPECT_NEAR(e1 / e0, 1.0, 1e-10);
