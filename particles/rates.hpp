@@ -12,7 +12,7 @@
 // - across a material interface there is contact, not cohesion: pressures enter the pair
 //   force as max(P, 0) and no deviatoric stress is transmitted (frictionless contact) when
 //   `contact_no_tension`; neither conductivity, XSPH, the Laplacian of e nor the velocity
-//   gradient couple two materials.
+//   gradient couple two materials. A pair with a failed (torn) particle is in contact too.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -32,9 +32,36 @@ struct TensileCorrection {
   double h_over_dx = 1.5;  // the reference spacing of f = W(r) / W(dx)
 };
 
+// A short-range repulsion between two particles nearer than half their spacing s_ab
+// (a contact core): the report's pair forces fade as r -> 0 with the kernel gradient, and
+// vanish where P <= 0, so torn material (P = 0) and a splash in tension can fly through one
+// another and pair. The force 2 mu c_ab^2 / s_ab (1 - 2 r / s_ab)^2, mu the reduced mass, is
+// a barrier of mu c_ab^2 / 3: it stops any approach slower than 0.8 c_ab. Nearest
+// neighbours sit near s_ab apart, so it is silent wherever the particles are in order.
+// s_a is the smaller of the spacing the density gives, (m / rho)^(1/D), and the one h stands
+// for, h / (h / dx): the first follows compression where h stays constant (1D), the second
+// is bounded where material expands into vacuum and h stops growing, so the core neither
+// acts inside a compressed lattice nor grows with an expansion and pushes torn material
+// apart.
+struct ContactCore {
+  bool enabled = true;
+  double radius = 0.5;          // in units of s_ab
+  double h_over_spacing = 1.5;  // the scene's h / dx
+};
+
+template <int D>
+double contact_spacing(const ContactCore& core, double h, double volume) {
+  double s;
+  if constexpr (D == 1) s = volume;
+  else if constexpr (D == 2) s = std::sqrt(volume);
+  else s = std::cbrt(volume);
+  return std::min(s, h / core.h_over_spacing);
+}
+
 struct SphParams {
   double xsph_chi = 0.5;
   bool contact_no_tension = true;
+  ContactCore core;
   DissipationParams dissipation;
   // Per material: the specific energy a unit of burn fraction has released (kJ/g). The
   // energy e includes the chemical energy, so at one temperature burnt material has the
@@ -81,11 +108,14 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
   const std::size_t n = p.size();
   const bool tensile = prm.tensile.enabled;
   if (tensile) r.R_tensile.resize(n);
+  const bool core = prm.core.enabled;
+  if (core) r.spacing.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double inv_rho2 = 1.0 / (p.rho[a] * p.rho[a]);
     r.P_over_rho2[a] = p.P[a] * inv_rho2;
     r.volume[a] = p.m[a] / p.rho[a];
+    if (core) r.spacing[a] = contact_spacing<D>(prm.core, p.h[a], r.volume[a]);
     r.e_thermal[a] = thermal_energy(p, prm, a);
     if (p.has_strength()) r.S_over_rho2[a] = p.S[a] * inv_rho2;
     if (tensile) {
@@ -102,10 +132,12 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
   using K = Wendland<D>;
   const std::size_t n = p.n_real;
   const bool strength = p.has_strength();
+  const bool has_failed = !p.failed.empty();
   r.resize(n, p.size(), nl.entries(), strength);
   particle_factors(p, prm, r);
   const double eps = prm.dissipation.epsilon;
   const double chi = prm.xsph_chi;
+  const bool core = prm.core.enabled;
   const TensileCorrection& tc = prm.tensile;
   const double v_ref = 1.0 / tc.h_over_dx;  // W(dx) at v = dx / h
   const double inv_W_ref = 1.0 / ((2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) *
@@ -132,7 +164,9 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       const double inv_rho_ab = 1.0 / rho_ab;
       const double c_ab = 0.5 * (p.c[a] + p.c[b]);
       const bool same = p.material[a] == p.material[b];
-      const bool coupled = same || !prm.contact_no_tension;
+      // A torn particle is cut off from its neighbours by cracks: they push it, never pull.
+      const bool torn = has_failed && (p.failed[a] | p.failed[b]);
+      const bool coupled = (same && !torn) || !prm.contact_no_tension;
 
       const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr,
                                   r2, eps);
@@ -142,6 +176,14 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       Vec<D> g = -(pressure + Pi) * F * rab;
       if (strength && coupled && (str || strength_of(prm, p.material[b])))
         g += F * ((r.S_over_rho2[a] + r.S_over_rho2[b]) * rab);
+      if (core) {
+        const double s_ab = 0.5 * (r.spacing[a] + r.spacing[b]);
+        const double r_core = prm.core.radius * s_ab;
+        if (dist < r_core) {
+          const double depth = 1.0 - dist / r_core;
+          g += (2.0 * c_ab * c_ab * depth * depth / (s_ab * (p.m[a] + p.m[b]) * dist)) * rab;
+        }
+      }
       if (tc.enabled && same) {
         const double f = W * K::h_pow_D(h_ab) * inv_W_ref;
         g += (F * std::pow(f, tc.exponent)) * ((r.R_tensile[a] + r.R_tensile[b]) * rab);

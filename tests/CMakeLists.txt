@@ -26,6 +26,7 @@ endfunction()
 
 ignis_test(kernel_test ignis_particles)
 ignis_test(neighbours_test ignis_particles)
+ignis_test(contact_core_test ignis_particles)
 ignis_test(elastic_plastic_test ignis_core)
 ignis_test(materials_test ignis_materials)
 ignis_test(reaction_test ignis_materials)

@@ -128,6 +128,10 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("sph.tensile_exponent", 4, 0, 100, "exponent n of f^n", true));
   s.push_back(choice("sph.contact", "no_tension", {"no_tension", "bonded"},
                      "flyer-pellet interface: transmits no tension, or is bonded"));
+  s.push_back(boolean("sph.contact_core", true,
+                      "a short-range repulsion between particles nearer than half their "
+                      "spacing, so that torn material and splash do not interpenetrate and "
+                      "pair (docs/physics.md); false: the report's pair forces alone"));
 
   s.push_back(num("time.end_us", 0.4, 0, 1e3, "simulated time (us)", true));
   s.push_back(num("time.min_dt_ratio", 1e-4, 0, 1,
