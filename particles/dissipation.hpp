@@ -17,16 +17,16 @@ struct DissipationParams {
 };
 
 // Pi_ab of Eq. 2.27 with beta_ab = 2 alpha_ab; vdotr = v_ab . r_ab.
-inline double viscosity(double alpha_ab, double c_ab, double rho_ab, double h_ab, double vdotr,
-                        double r2, double eps) {
+inline double viscosity(double alpha_ab, double c_ab, double inv_rho_ab, double h_ab,
+                        double vdotr, double r2, double eps) {
   if (vdotr >= 0.0) return 0.0;
   const double mu = h_ab * vdotr / (r2 + eps * eps * h_ab * h_ab);
-  return (2.0 * alpha_ab * mu - alpha_ab * c_ab) * mu / rho_ab;
+  return (2.0 * alpha_ab * mu - alpha_ab * c_ab) * mu * inv_rho_ab;
 }
 
 // u_sig of Eq. 2.34.
-inline double conduction_signal(double P_a, double P_b, double rho_ab) {
-  return std::sqrt(std::abs(P_a - P_b) / rho_ab);
+inline double conduction_signal(double P_a, double P_b, double inv_rho_ab) {
+  return std::sqrt(std::abs(P_a - P_b) * inv_rho_ab);
 }
 
 inline double int_pow(double x, int k) {

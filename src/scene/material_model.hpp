@@ -54,7 +54,7 @@ struct MaterialModel {
     const std::size_t n = p.n_real;
     std::size_t bad = n;
     std::string why;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t a = 0; a < n; ++a) {
       materials::PressureSound s;
       try {
