@@ -56,6 +56,7 @@ positions_mm = [0.02, 0.2]
   s->cfg = make_config(deck::Deck::parse(text, "bench", sets));
   s->scene = make_flyer_scene<D>(s->cfg);
   s->cfg.sph.strength = s->scene.materials.strength;
+  s->cfg.sph.skip_rest = false;  // the cost of a particle-step computed, not skipped
   auto& p = s->scene.particles;
   for (std::size_t a = 0; a < p.size(); ++a) p.alpha[a] = p.lambda[a] = 0.0;
   sph::sort_and_evaluate(p, s->work, s->cfg.sph, s->scene.boundaries, s->derive());

@@ -27,10 +27,13 @@ namespace ignis::sph {
 struct NeighbourList {
   std::vector<std::uint32_t> offset;  // entries of real particle a: [offset[a], offset[a+1])
   std::vector<std::uint32_t> index;   // the neighbour b of each entry
+  std::size_t skipped = 0;            // particles left without a list (rest_region.hpp)
   std::size_t particles() const { return offset.empty() ? 0 : offset.size() - 1; }
   std::size_t entries() const { return index.size(); }
+  // Over the particles that have a list.
   double mean() const {
-    return particles() ? static_cast<double>(entries()) / static_cast<double>(particles()) : 0.0;
+    const std::size_t listed = particles() - skipped;
+    return listed ? static_cast<double>(entries()) / static_cast<double>(listed) : 0.0;
   }
 };
 
@@ -80,7 +83,7 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
   box_lo.fill(Vec<D>::Constant(std::numeric_limits<double>::infinity()));
   box_hi.fill(Vec<D>::Constant(-std::numeric_limits<double>::infinity()));
   for (std::size_t a = 0; a < n; ++a) {
-    const int l = std::min(max_levels - 1, static_cast<int>(std::floor(std::log2(p.h[a] / h_min))));
+    const int l = std::min(max_levels - 1, std::ilogb(p.h[a] / h_min));  // floor(log2), exact
     s.level_of[a] = l;
     ++members[l];
     h_max[l] = std::max(h_max[l], p.h[a]);
@@ -140,7 +143,7 @@ inline double gap(double x, double lo, double width) {
 }
 
 // Appends to out[0..cap) the neighbours of real particle a; returns how many there are
-// (possibly more than cap, in which case only cap were stored).
+// (possibly more than cap, in which case only cap were stored). out[cap] is scratch.
 template <int D>
 std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s, std::size_t a,
                             std::uint32_t* out, std::size_t cap) {
@@ -162,14 +165,14 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
     auto scan_cell = [&](long c, double gap2) {
       const double reach_cell = ha + L.cell_h_max[c];
       if (gap2 >= reach_cell * reach_cell) return;
+      // Branch-free: about half the candidates are neighbours, an unpredictable branch.
+      // Slot cap of `out` takes the writes past the capacity.
       for (std::uint32_t q = L.start[c]; q < L.start[c + 1]; ++q) {
         const std::uint32_t b = L.members[q];
-        if (b == a) continue;
         const double reach = ha + p.h[b];
-        if ((p.x[b] - xa).squaredNorm() < reach * reach) {
-          if (found < cap) out[found] = b;
-          ++found;
-        }
+        const bool hit = (p.x[b] - xa).squaredNorm() < reach * reach && b != a;
+        out[std::min(found, cap)] = b;
+        found += hit;
       }
     };
     auto axis_gap2 = [&](int k, long i) {
@@ -237,19 +240,26 @@ inline std::size_t find_neighbours_1d(const ParticleSet<1>& p, const NeighbourSe
 
 }  // namespace detail
 
-// The full neighbour lists of the real particles of p (ghosts included as neighbours).
+// The full neighbour lists of the real particles of p (ghosts included as neighbours);
+// an empty one for a particle marked in `skip`.
 template <int D>
-void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourList& nl) {
+void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourList& nl,
+                      const std::uint8_t* skip = nullptr) {
   if constexpr (D == 1) detail::sort_order_1d(p, s);
   else detail::bin_levels(p, s);
   const std::size_t n = p.n_real;
   s.count.assign(n, 0);
   for (;;) {
-    s.scratch.resize(n * s.capacity);
+    const std::size_t stride = s.capacity + 1;
+    s.scratch.resize(n * stride);
     std::size_t most = 0;
-#pragma omp parallel for schedule(static) reduction(max : most)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : most)
     for (std::size_t a = 0; a < n; ++a) {
-      std::uint32_t* out = s.scratch.data() + a * s.capacity;
+      std::uint32_t* out = s.scratch.data() + a * stride;
+      if (skip && skip[a]) {
+        s.count[a] = 0;
+        continue;
+      }
       if constexpr (D == 1)
         s.count[a] = static_cast<std::uint32_t>(detail::find_neighbours_1d(p, s, a, out, s.capacity));
       else
@@ -259,13 +269,14 @@ void build_neighbours(const ParticleSet<D>& p, NeighbourSearch<D>& s, NeighbourL
     if (most <= s.capacity) break;
     s.capacity = most + most / 4 + 1;
   }
+  nl.skipped = skip ? static_cast<std::size_t>(std::count(skip, skip + n, std::uint8_t{1})) : 0;
   nl.offset.resize(n + 1);
   nl.offset[0] = 0;
   for (std::size_t a = 0; a < n; ++a) nl.offset[a + 1] = nl.offset[a] + s.count[a];
   nl.index.resize(nl.offset[n]);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a)
-    std::copy_n(s.scratch.data() + a * s.capacity, s.count[a], nl.index.data() + nl.offset[a]);
+    std::copy_n(s.scratch.data() + a * (s.capacity + 1), s.count[a], nl.index.data() + nl.offset[a]);
 }
 
 // Bit-interleaved (Morton) key of integer cell coordinates, `bits` per axis.

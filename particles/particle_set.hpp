@@ -126,7 +126,7 @@ struct ParticleSet {
 template <int D>
 struct Rates {
   std::vector<Vec<D>> dv, dx;          // acceleration; XSPH-corrected velocity (Eq. 2.23)
-  std::vector<double> drho, de;        // Eqs. 2.24, 2.26 (de: work and conduction)
+  std::vector<double> dlnrho, de;      // Eq. 2.24 over rho; Eq. 2.26 (work and conduction)
   std::vector<double> de_conduction;   // the conduction part of de alone
   std::vector<double> lap_e, v_sig;    // Eq. 2.7 of thermal e (same material); Eq. 2.32
   std::vector<double> closest;         // the distance to the nearest neighbour
@@ -143,7 +143,7 @@ struct Rates {
   void resize(std::size_t n_real, std::size_t n_all, std::size_t entries, bool strength) {
     dv.assign(n_real, Vec<D>::Zero());
     dx.assign(n_real, Vec<D>::Zero());
-    for (auto* a : {&drho, &de, &de_conduction, &lap_e, &v_sig, &closest}) a->assign(n_real, 0.0);
+    for (auto* a : {&dlnrho, &de, &de_conduction, &lap_e, &v_sig, &closest}) a->assign(n_real, 0.0);
     P_over_rho2.resize(n_all);
     volume.resize(n_all);
     e_thermal.resize(n_all);

@@ -62,6 +62,7 @@ struct SphParams {
   double xsph_chi = 0.5;
   bool contact_no_tension = true;
   ContactCore core;
+  bool skip_rest = true;  // skip the particles of the region still at rest (rest_region.hpp)
   DissipationParams dissipation;
   // Per material: the specific energy a unit of burn fraction has released (kJ/g). The
   // energy e includes the chemical energy, so at one temperature burnt material has the
@@ -126,9 +127,11 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
   }
 }
 
+// A particle marked in `skip` (at rest in a region at rest, rest_region.hpp) gets the rates
+// the sums would give it: zero, with v_sig = c; it has no neighbour to be closest to.
 template <int D>
 void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams& prm,
-                   Rates<D>& r) {
+                   Rates<D>& r, const std::uint8_t* skip = nullptr) {
   using K = Wendland<D>;
   const std::size_t n = p.n_real;
   const bool strength = p.has_strength();
@@ -143,11 +146,16 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
   const double inv_W_ref = 1.0 / ((2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) * (2.0 - v_ref) *
                                   (1.0 + 2.0 * v_ref) * K::C);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
+    if (skip && skip[a]) {  // r.resize zeroed dv, dx, dS and the sums
+      r.v_sig[a] = p.c[a];
+      r.closest[a] = std::numeric_limits<double>::infinity();
+      continue;
+    }
     Vec<D> dv = Vec<D>::Zero(), xsph = Vec<D>::Zero();
     Tensor<D> grad_v = Tensor<D>::Zero();
-    double drho = 0, work = 0, cond = 0, lap = 0, v_sig = p.c[a];
+    double dlnrho = 0, work = 0, cond = 0, lap = 0, v_sig = p.c[a];
     double closest2 = std::numeric_limits<double>::infinity();
     const StrengthParams* str = strength ? strength_of(prm, p.material[a]) : nullptr;
     for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
@@ -157,6 +165,7 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       closest2 = std::min(closest2, r2);
       const double h_ab = 0.5 * (p.h[a] + p.h[b]);
       const double dist = std::sqrt(r2);
+      const double inv_dist = 1.0 / dist;
       const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
       const Vec<D> vab = p.v[a] - p.v[b];
       const double vdotr = vab.dot(rab);
@@ -168,8 +177,8 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       const bool torn = has_failed && (p.failed[a] | p.failed[b]);
       const bool coupled = (same && !torn) || !prm.contact_no_tension;
 
-      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, rho_ab, h_ab, vdotr,
-                                  r2, eps);
+      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, inv_rho_ab, h_ab,
+                                  vdotr, r2, eps);
       const double pressure = coupled ? r.P_over_rho2[a] + r.P_over_rho2[b]
                                       : std::max(r.P_over_rho2[a], 0.0) +
                                             std::max(r.P_over_rho2[b], 0.0);
@@ -192,22 +201,22 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
       dv += p.m[b] * g;
       work -= 0.5 * p.m[b] * vab.dot(g);
       const double vF = vdotr * F;
-      drho += r.volume[b] * vF;
-      v_sig = std::max(v_sig, c_ab - 2.0 * vdotr / dist);
+      dlnrho += r.volume[b] * vF;
+      v_sig = std::max(v_sig, c_ab - 2.0 * vdotr * inv_dist);
 
       if (!same) continue;
       const double de_ab = r.e_thermal[a] - r.e_thermal[b];
       const double lambda_ab = 0.5 * (p.lambda[a] + p.lambda[b]);
       if (lambda_ab > 0.0)
-        cond += p.m[b] * lambda_ab * conduction_signal(p.P[a], p.P[b], rho_ab) * de_ab * dist *
-                F * inv_rho_ab;
+        cond += p.m[b] * lambda_ab * conduction_signal(p.P[a], p.P[b], inv_rho_ab) * de_ab *
+                dist * F * inv_rho_ab;
       lap += r.volume[b] * 2.0 * de_ab * F;
       if (chi > 0.0) xsph -= (p.m[b] * chi * W * inv_rho_ab) * vab;
       if (str) grad_v -= (r.volume[b] * F) * (vab * rab.transpose());
     }
     r.dv[a] = dv;
     r.dx[a] = p.v[a] + xsph;
-    r.drho[a] = p.rho[a] * drho;
+    r.dlnrho[a] = dlnrho;
     r.de_conduction[a] = cond;
     r.de[a] = work + cond;
     r.lap_e[a] = lap;
@@ -226,7 +235,7 @@ void add_work_rate(const NeighbourList& nl, const std::vector<Vec<D>>& g,
                    const std::vector<std::uint32_t>& origin,
                    const std::vector<GhostImage<D>>& image, std::vector<double>& de) {
   const std::size_t n = nl.particles();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
     double w = 0;
     for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
@@ -250,7 +259,7 @@ void switch_rates(const ParticleSet<D>& p, const Rates<D>& r, const DissipationP
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double tau = p.h[a] / (d.decay_C * r.v_sig[a]);
-    const double compression = std::max(r.drho[a] / p.rho[a], 0.0);  // max(-div v, 0)
+    const double compression = std::max(r.dlnrho[a], 0.0);  // max(-div v, 0)
     dalpha[a] = switch_rate(p.alpha[a], d.alpha_min, d.alpha_max, d.A, d.kappa, compression, tau);
     const double src = conduction_source(p.h[a], r.lap_e[a], r.e_thermal[a], p.c[a], d.epsilon);
     dlambda[a] = switch_rate(p.lambda[a], d.lambda_min, d.lambda_max, d.A_u, d.kappa_u, src, tau);

@@ -5,6 +5,10 @@
 // the next one. P and c therefore belong to that predicted state, O(dt^2) from the final one.
 // The energy is closed with the work of the forces of both ends at the time-centred
 // velocity, so that kinetic plus internal energy is conserved to round-off.
+// The density takes Eq. 2.24 as d(ln rho)/dt: each half kick multiplies rho by
+// exp(dt/2 d(ln rho)/dt), exact for a constant rate and positive for any. Torn material
+// expanding at P = 0 recedes faster than any signal speed the step sees (receding pairs do
+// not enter it), and rho + dt/2 drho/dt went below zero there (6.2 at 2.5 um, 0.37 us).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -14,6 +18,7 @@
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "particles/rates.hpp"
+#include "particles/rest_region.hpp"
 
 namespace ignis::sph {
 
@@ -22,6 +27,7 @@ struct StepWorkspace {
   NeighbourSearch<D> search;
   NeighbourList neighbours;
   Rates<D> rates;
+  RestRegion<D> rest;
   std::vector<double> dalpha, dlambda;
   std::vector<Vec<D>> v_half;
   std::vector<double> rho_half, e_half, alpha_half, lambda_half;
@@ -50,14 +56,17 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   double h_max = 0;
   for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
   make_ghosts(p, bc, 2.0 * h_max);
-  build_neighbours(p, w.search, w.neighbours);
-  compute_rates(p, w.neighbours, prm, w.rates);
+  w.rest.enabled = prm.skip_rest;
+  find_skippable(p, 2.0 * h_max, w.rest);
+  build_neighbours(p, w.search, w.neighbours, w.rest.mask());
+  compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask());
   if (prm.dissipation.variable) {
     switch_rates(p, w.rates, prm.dissipation, w.dalpha, w.dlambda);
   } else {
     w.dalpha.assign(p.n_real, 0.0);
     w.dlambda.assign(p.n_real, 0.0);
   }
+  record_quiet(p, w.rates, w.dalpha, w.dlambda, w.rest);
 }
 
 // Reorders the particles along the space-filling curve and evaluates the rates anew.
@@ -66,6 +75,7 @@ void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& 
                        const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
   sort_along_curve(p);
+  w.rest.forget();
   w.steps_since_sort = 0;
   evaluate(p, w, prm, bc, derive);
 }
@@ -120,13 +130,13 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     w.v_half[a] = p.v[a] + h * r.dv[a];
-    w.rho_half[a] = p.rho[a] + h * r.drho[a];
+    w.rho_half[a] = p.rho[a] * std::exp(h * r.dlnrho[a]);
     w.e_half[a] = p.e[a] + h * r.de[a];
     w.alpha_half[a] = p.alpha[a] + h * w.dalpha[a];
     w.lambda_half[a] = p.lambda[a] + h * w.dlambda[a];
     p.x[a] += dt * (w.v_half[a] + (r.dx[a] - p.v[a]));
     p.v[a] = w.v_half[a] + h * r.dv[a];
-    p.rho[a] = w.rho_half[a] + h * r.drho[a];
+    p.rho[a] = w.rho_half[a] * std::exp(h * r.dlnrho[a]);
     if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
     p.e[a] = w.e_half[a] + h * r.de[a];
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
@@ -140,7 +150,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     p.v[a] = w.v_half[a] + h * r.dv[a];
-    p.rho[a] = w.rho_half[a] + h * r.drho[a];
+    p.rho[a] = w.rho_half[a] * std::exp(h * r.dlnrho[a]);
     if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
     p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
     p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];

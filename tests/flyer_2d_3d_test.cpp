@@ -182,3 +182,46 @@ TEST(FlyerDeck, TwoAndThreeDimensionalKeysAreChecked) {
 }
 
 }  // namespace
+
+namespace {
+
+// Skipping the region at rest changes nothing: the gauges and every field of the last
+// snapshot are bitwise those of the full computation, in 2D with strength and reaction,
+// and a good part of the particle-evaluations was skipped (the pellet ahead of the shock:
+// 0.54 in 2D and 0.43 in 1D when written; > 0.2 is asserted, so that the test fails if the
+// skipping stops skipping).
+void expect_skipping_changes_nothing(const std::string& deck, std::vector<std::string> sets,
+                                     const std::string& name) {
+  const std::string on = test::fresh_dir(name + "_skip"), off = test::fresh_dir(name + "_full");
+  sets.push_back("output.snapshots=true");
+  sets.push_back("output.snapshot_interval_us=1");  // the first and the last
+  auto with = sets, without = sets;
+  without.push_back("sph.skip_rest=false");
+  ASSERT_EQ(test::run_deck(deck, with, on).exit_code, 0);
+  ASSERT_EQ(test::run_deck(deck, without, off).exit_code, 0);
+  EXPECT_EQ(test::read_file(on + "/gauges.csv"), test::read_file(off + "/gauges.csv"));
+  for (const char* field : {"position", "velocity", "density", "energy", "pressure", "alpha",
+                            "lambda", "burn_fraction"})
+    EXPECT_EQ(test::read_dataset(on + "/snapshots/0001.h5", field),
+              test::read_dataset(off + "/snapshots/0001.h5", field))
+        << field;
+  const double skipped = summary(on).at("rest_skipped_fraction").number();
+  std::printf("%s: %.3f of the particle-evaluations skipped\n", name.c_str(), skipped);
+  EXPECT_GT(skipped, 0.2);
+  EXPECT_EQ(summary(off).at("rest_skipped_fraction").number(), 0.0);
+}
+
+TEST(RestRegion, SkippingChangesNothing2D) {
+  expect_skipping_changes_nothing(
+      kSmallFlyer2D,
+      {"flyer.strength=kapton_dupont", "reaction.enabled=true", "flyer.velocity_km_s=3.5",
+       "pellet.length_mm=0.4", "pellet.width_mm=0.8", "time.end_us=0.04"},
+      "rest_2d");
+}
+
+TEST(RestRegion, SkippingChangesNothing1D) {
+  expect_skipping_changes_nothing(test::kInertDeck, {"reaction.enabled=true", "time.end_us=0.05"},
+                                  "rest_1d");
+}
+
+}  // namespace

@@ -149,7 +149,7 @@ TEST(Rates, IndependentOfTheThreadCount) {
   for (std::size_t a = 0; a < p.n_real; ++a) {
     ASSERT_EQ(one.dv[a], two.dv[a]);
     ASSERT_EQ(one.de[a], two.de[a]);
-    ASSERT_EQ(one.drho[a], two.drho[a]);
+    ASSERT_EQ(one.dlnrho[a], two.dlnrho[a]);
   }
 }
 

@@ -132,6 +132,7 @@ RunConfig make_config(const deck::Deck& d) {
   c.sph.xsph_chi = d.number("sph.xsph_chi");
   c.sph.contact_no_tension = d.string("sph.contact") == "no_tension";
   c.sph.core.enabled = d.boolean("sph.contact_core");
+  c.sph.skip_rest = d.boolean("sph.skip_rest");
   c.cfl = d.number("sph.cfl");
 
   c.t_end = d.number("time.end_us");

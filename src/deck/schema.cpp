@@ -128,6 +128,9 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("sph.tensile_exponent", 4, 0, 100, "exponent n of f^n", true));
   s.push_back(choice("sph.contact", "no_tension", {"no_tension", "bonded"},
                      "flyer-pellet interface: transmits no tension, or is bonded"));
+  s.push_back(boolean("sph.skip_rest", true,
+                      "skip the particles still at rest among neighbours at rest, whose rates "
+                      "are exactly zero (the result is bitwise the same; false: compute all)"));
   s.push_back(boolean("sph.contact_core", true,
                       "a short-range repulsion between particles nearer than half their "
                       "spacing, so that torn material and splash do not interpenetrate and "

@@ -209,6 +209,7 @@ io::Json pairing_json(const PairingCheck& c) {
 
 struct GeometryFigures {
   double neighbours_mean = 0;
+  double rest_skipped = 0;  // the fraction of particle-evaluations skipped (rest_region.hpp)
   // At the end: the closest pair over dx, and how many particles have a neighbour within
   // 0.2 dx (pairs that persist, as the tensile instability makes them, rather than
   // particles passing through one another).
@@ -239,6 +240,7 @@ io::Json summary_json(const deck::Deck& deck, const RunConfig& cfg, const RunOut
   s.set("dimension", static_cast<long>(cfg.scene.dimension));
   s.set("threads", static_cast<long>(cfg.threads));
   s.set("neighbours_mean", geo.neighbours_mean);
+  s.set("rest_skipped_fraction", geo.rest_skipped);
   if (cfg.scene.dimension > 1) {
     s.set("pairing", pairing_json(*geo.all));
     s.set("pairing_intact", pairing_json(*geo.intact));
@@ -394,8 +396,11 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
                     relative(end.momentum, start.momentum, std::abs(start.momentum)),
                     relative(end.energy, start.energy, start.kinetic)};
   const double particles_mean = t > 0 ? particle_time / t : static_cast<double>(p.n_real);
-  GeometryFigures geo{work.neighbours.mean(), 0.0, 0, &pairing, &pairing_intact};
-  if (!work.rates.closest.empty()) {
+  GeometryFigures geo{work.neighbours.mean(), work.rest.skipped_fraction(), 0.0, 0, &pairing,
+                      &pairing_intact};
+  // Skipped particles (at rest) have no closest neighbour: infinity, never the minimum
+  // unless every particle was skipped.
+  if (!work.rates.closest.empty() && work.neighbours.skipped < p.n_real) {
     geo.end_closest_over_dx =
         *std::min_element(work.rates.closest.begin(), work.rates.closest.end()) / dx0;
     geo.end_close_particles = std::count_if(work.rates.closest.begin(), work.rates.closest.end(),

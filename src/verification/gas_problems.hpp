@@ -136,6 +136,7 @@ inline GasRun<3> make_sedov(int n, bool octant, double h_over_dx) {
   r.dt_first = 1e-6;
   r.prm.h_eta = h_over_dx;
   r.prm.h_max = 4.0 * h_over_dx * dx;  // the blast's centre empties
+  r.prm.skip_rest = false;  // timed beside codes that compute every particle
   return r;
 }
 
