@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "particles/dissipation.hpp"
 #include "particles/kernel.hpp"
@@ -35,9 +36,13 @@ struct TensileCorrection {
 // A short-range repulsion between two particles nearer than half their spacing s_ab
 // (a contact core): the report's pair forces fade as r -> 0 with the kernel gradient, and
 // vanish where P <= 0, so torn material (P = 0) and a splash in tension can fly through one
-// another and pair. The force 2 mu c_ab^2 / s_ab (1 - 2 r / s_ab)^2, mu the reduced mass, is
-// a barrier of mu c_ab^2 / 3: it stops any approach slower than 0.8 c_ab. Nearest
-// neighbours sit near s_ab apart, so it is silent wherever the particles are in order.
+// another and pair. The force 2 mu C^2 / s_ab (1 - 2 r / s_ab)^2, mu the reduced mass, is
+// a barrier of mu C^2 / 3: it stops any approach slower than 0.8 C. Nearest neighbours sit
+// near s_ab apart, so it is silent wherever the particles are in order.
+// C is the mean of the two materials' sound speeds at rest, fixed: a core scaled by the
+// current c fed on itself in torn Kapton blown back by the products (6.2 at 2.5 um, from
+// 0.37 us): its c rises as it thins (5 km/s at 5 % of rho0), the stiffer core flung the
+// fragments apart, the work it drew drove e far below zero and c to hundreds of km/s.
 // s_a is the smaller of the spacing the density gives, (m / rho)^(1/D), and the one h stands
 // for, h / (h / dx): the first follows compression where h stays constant (1D), the second
 // is bounded where material expands into vacuum and h stops growing, so the core neither
@@ -47,7 +52,27 @@ struct ContactCore {
   bool enabled = true;
   double radius = 0.5;          // in units of s_ab
   double h_over_spacing = 1.5;  // the scene's h / dx
+  std::vector<double> sound_speed;  // C per material (the scene sets it from its rest state)
+  double speed_of(int material) const {
+    const auto m = static_cast<std::size_t>(material);
+    return m < sound_speed.size() ? sound_speed[m] : 0.0;
+  }
 };
+
+// The core's C per material: the least sound speed of its particles, called on the
+// initial state, where each material is at rest in one state (the ambient gas of a blast).
+template <int D>
+std::vector<double> rest_sound_speeds(const ParticleSet<D>& p) {
+  std::vector<double> c;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const auto m = static_cast<std::size_t>(p.material[a]);
+    if (m >= c.size()) c.resize(m + 1, std::numeric_limits<double>::infinity());
+    c[m] = std::min(c[m], p.c[a]);
+  }
+  for (double& x : c)
+    if (!std::isfinite(x)) x = 0.0;  // a material index without particles
+  return c;
+}
 
 template <int D>
 double contact_spacing(const ContactCore& core, double h, double volume) {
@@ -190,7 +215,8 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
         const double r_core = prm.core.radius * s_ab;
         if (dist < r_core) {
           const double depth = 1.0 - dist / r_core;
-          g += (2.0 * c_ab * c_ab * depth * depth / (s_ab * (p.m[a] + p.m[b]) * dist)) * rab;
+          const double C = 0.5 * (prm.core.speed_of(p.material[a]) + prm.core.speed_of(p.material[b]));
+          g += (2.0 * C * C * depth * depth / (s_ab * (p.m[a] + p.m[b]) * dist)) * rab;
         }
       }
       if (tc.enabled && same) {

@@ -28,6 +28,13 @@ ParticleSet<2> pair_at(double distance, double speed) {
   return p;
 }
 
+// The core's speed C = 1 for material 0.
+SphParams params() {
+  SphParams prm;
+  prm.core.sound_speed = {1.0};
+  return prm;
+}
+
 Rates<2> rates_of(const ParticleSet<2>& p, const SphParams& prm) {
   static NeighbourSearch<2> s;  // keeps its scratch from call to call
   NeighbourList nl;
@@ -47,7 +54,7 @@ TEST(ContactCore, TurnsTwoPressurelessParticlesMeetingHeadOn) {
   omp_set_num_threads(1);  // 7,500 steps of two particles: thread start-up would dominate
   const double dv = 0.3;
   ParticleSet<2> p = pair_at(1.2, dv);
-  SphParams prm;
+  SphParams prm = params();
   prm.xsph_chi = 0;
   const double dt = 1e-3;
   double r_min = 1e9;
@@ -69,7 +76,7 @@ TEST(ContactCore, TurnsTwoPressurelessParticlesMeetingHeadOn) {
 // Without the core the same pair passes through itself.
 TEST(ContactCore, WithoutItPressurelessParticlesInterpenetrate) {
   ParticleSet<2> p = pair_at(0.2, 0.3);
-  SphParams prm;
+  SphParams prm = params();
   prm.core.enabled = false;
   EXPECT_EQ(rates_of(p, prm).dv[0], Vec<2>::Zero());
   prm.core.enabled = true;
@@ -96,7 +103,7 @@ TEST(ContactCore, SilentWhereTheParticlesAreInOrder) {
       p.c[a] = 1.0;
       p.alpha[a] = 1.0;
     }
-  SphParams with, without;
+  SphParams with = params(), without = params();
   without.core.enabled = false;
   const Rates<2> a = rates_of(p, with), b = rates_of(p, without);
   for (std::size_t k = 0; k < p.n_real; ++k) {
@@ -111,7 +118,7 @@ TEST(TornParticles, ArePushedButNeverPulled) {
   ParticleSet<2> p = pair_at(1.0, 0.0);
   p.failed.assign(2, 0);
   p.P.assign(2, -0.5);
-  SphParams prm;
+  SphParams prm = params();
   prm.core.enabled = false;
   EXPECT_GT(rates_of(p, prm).dv[0][0], 0.0);  // a at -x pulled towards b
   p.failed[1] = 1;

@@ -162,7 +162,9 @@ TEST(Rates, PairForcesAreAntisymmetric) {
   NeighbourList nl;
   build_neighbours(p, s, nl);
   Rates<3> r;
-  compute_rates(p, nl, SphParams{}, r);
+  SphParams prm;
+  prm.core.sound_speed = {1.0};  // random positions: many pairs inside the contact core
+  compute_rates(p, nl, prm, r);
   Vec<3> momentum = Vec<3>::Zero(), scale = Vec<3>::Zero();
   for (std::size_t a = 0; a < p.n_real; ++a) {
     momentum += p.m[a] * r.dv[a];

@@ -290,6 +290,8 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
   Particles& p = scene.particles;
   init_dissipation(p, cfg);
   cfg.sph.strength = scene.materials.strength;
+  scene.materials.derive(p);
+  cfg.sph.core.sound_speed = sph::rest_sound_speeds(p);
 
   io::RunDirectory dir(out_dir);
   dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
