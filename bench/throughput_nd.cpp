@@ -58,7 +58,7 @@ positions_mm = [0.02, 0.2]
   s->cfg.sph.strength = s->scene.materials.strength;
   s->cfg.sph.skip_rest = false;  // the cost of a particle-step computed, not skipped
   s->scene.materials.derive(s->scene.particles);
-  s->cfg.sph.core.sound_speed = sph::rest_sound_speeds(s->scene.particles);
+  sph::rest_state_of(s->scene.particles, s->cfg.sph.core);
   auto& p = s->scene.particles;
   for (std::size_t a = 0; a < p.size(); ++a) p.alpha[a] = p.lambda[a] = 0.0;
   sph::sort_and_evaluate(p, s->work, s->cfg.sph, s->scene.boundaries, s->derive());

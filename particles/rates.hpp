@@ -43,44 +43,53 @@ struct TensileCorrection {
 // current c fed on itself in torn Kapton blown back by the products (6.2 at 2.5 um, from
 // 0.37 us): its c rises as it thins (5 km/s at 5 % of rho0), the stiffer core flung the
 // fragments apart, the work it drew drove e far below zero and c to hundreds of km/s.
-// s_a is the smaller of the spacing the density gives, (m / rho)^(1/D), and the one h stands
-// for, h / (h / dx): the first follows compression where h stays constant (1D), the second
-// is bounded where material expands into vacuum and h stops growing, so the core neither
-// acts inside a compressed lattice nor grows with an expansion and pushes torn material
-// apart.
+// s_a is the particle's spacing at rest, (m / rho_rest)^(1/D), fixed like C: the force is
+// then a function of r alone for each pair, a conservative pair potential, so the energy
+// the compatible update books in e on approach comes back on parting. A core that grew
+// with the current spacing (expansion) caught pairs inside it and pushed them apart on
+// the internal energy of expanding products and torn Kapton (e < 0, c^2 < 0 at 0.37 us in
+// 6.2 at 2.5 um). A lattice would enter it compressed to half its rest spacing along a
+// shock, rho / rho0 = 2 in uniaxial strain; the report's shocks stay below (1.59 at most).
 struct ContactCore {
   bool enabled = true;
-  double radius = 0.5;          // in units of s_ab
-  double h_over_spacing = 1.5;  // the scene's h / dx
-  std::vector<double> sound_speed;  // C per material (the scene sets it from its rest state)
+  double radius = 0.5;  // in units of s_ab
+  // Per material, from the scene's initial state (rest_state_of): C, and rho_rest.
+  std::vector<double> sound_speed, density;
   double speed_of(int material) const {
     const auto m = static_cast<std::size_t>(material);
     return m < sound_speed.size() ? sound_speed[m] : 0.0;
   }
 };
 
-// The core's C per material: the least sound speed of its particles, called on the
-// initial state, where each material is at rest in one state (the ambient gas of a blast).
+// The core's C and rho_rest per material: the least sound speed and the density of its
+// particles in the initial state, where each material is at rest in one state (the
+// ambient gas of a blast).
 template <int D>
-std::vector<double> rest_sound_speeds(const ParticleSet<D>& p) {
-  std::vector<double> c;
+void rest_state_of(const ParticleSet<D>& p, ContactCore& core) {
+  core.sound_speed.clear();
+  core.density.clear();
   for (std::size_t a = 0; a < p.n_real; ++a) {
     const auto m = static_cast<std::size_t>(p.material[a]);
-    if (m >= c.size()) c.resize(m + 1, std::numeric_limits<double>::infinity());
-    c[m] = std::min(c[m], p.c[a]);
+    if (m >= core.sound_speed.size()) {
+      core.sound_speed.resize(m + 1, std::numeric_limits<double>::infinity());
+      core.density.resize(m + 1, 0.0);
+    }
+    core.sound_speed[m] = std::min(core.sound_speed[m], p.c[a]);
+    core.density[m] = std::max(core.density[m], p.rho[a]);
   }
-  for (double& x : c)
-    if (!std::isfinite(x)) x = 0.0;  // a material index without particles
-  return c;
+  for (double& c : core.sound_speed)
+    if (!std::isfinite(c)) c = 0.0;  // a material index without particles
 }
 
+// s_a = (m_a / rho_rest)^(1/D); 0 (no core) for a material the scene did not describe.
 template <int D>
-double contact_spacing(const ContactCore& core, double h, double volume) {
-  double s;
-  if constexpr (D == 1) s = volume;
-  else if constexpr (D == 2) s = std::sqrt(volume);
-  else s = std::cbrt(volume);
-  return std::min(s, h / core.h_over_spacing);
+double contact_spacing(const ContactCore& core, int material, double m) {
+  const auto k = static_cast<std::size_t>(material);
+  if (k >= core.density.size() || core.density[k] <= 0.0) return 0.0;
+  const double v = m / core.density[k];
+  if constexpr (D == 1) return v;
+  else if constexpr (D == 2) return std::sqrt(v);
+  else return std::cbrt(v);
 }
 
 struct SphParams {
@@ -141,7 +150,7 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
     const double inv_rho2 = 1.0 / (p.rho[a] * p.rho[a]);
     r.P_over_rho2[a] = p.P[a] * inv_rho2;
     r.volume[a] = p.m[a] / p.rho[a];
-    if (core) r.spacing[a] = contact_spacing<D>(prm.core, p.h[a], r.volume[a]);
+    if (core) r.spacing[a] = contact_spacing<D>(prm.core, p.material[a], p.m[a]);
     r.e_thermal[a] = thermal_energy(p, prm, a);
     if (p.has_strength()) r.S_over_rho2[a] = p.S[a] * inv_rho2;
     if (tensile) {

@@ -28,10 +28,11 @@ ParticleSet<2> pair_at(double distance, double speed) {
   return p;
 }
 
-// The core's speed C = 1 for material 0.
+// The core's C = 1 and rho_rest = 1 (spacing at rest 1) for material 0.
 SphParams params() {
   SphParams prm;
   prm.core.sound_speed = {1.0};
+  prm.core.density = {1.0};
   return prm;
 }
 

@@ -164,6 +164,7 @@ TEST(Rates, PairForcesAreAntisymmetric) {
   Rates<3> r;
   SphParams prm;
   prm.core.sound_speed = {1.0};  // random positions: many pairs inside the contact core
+  prm.core.density = {1.0};
   compute_rates(p, nl, prm, r);
   Vec<3> momentum = Vec<3>::Zero(), scale = Vec<3>::Zero();
   for (std::size_t a = 0; a < p.n_real; ++a) {

@@ -131,7 +131,9 @@ RunConfig make_config(const deck::Deck& d) {
   c.static_alpha = d.number("dissipation.alpha");
   c.sph.xsph_chi = d.number("sph.xsph_chi");
   c.sph.contact_no_tension = d.string("sph.contact") == "no_tension";
-  c.sph.core.enabled = d.boolean("sph.contact_core");
+  // A 1D column has no edges to splash around, and its constant h lets a shocked lattice
+  // reach half the rest spacing: the core is for 2D and 3D.
+  c.sph.core.enabled = d.boolean("sph.contact_core") && s.dimension > 1;
   c.sph.skip_rest = d.boolean("sph.skip_rest");
   c.cfl = d.number("sph.cfl");
 
@@ -156,7 +158,6 @@ RunConfig make_config(const deck::Deck& d) {
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");
   c.sph.tensile.exponent = d.number("sph.tensile_exponent");
   c.sph.tensile.h_over_dx = s.h_over_dx;
-  c.sph.core.h_over_spacing = s.h_over_dx;
   const std::string& smoothing = d.string("resolution.smoothing_length");
   if (smoothing == "density" || (smoothing == "auto" && s.dimension > 1)) {
     c.sph.h_eta = s.h_over_dx;

@@ -132,9 +132,10 @@ std::vector<KeySpec> make_schema() {
                       "skip the particles still at rest among neighbours at rest, whose rates "
                       "are exactly zero (the result is bitwise the same; false: compute all)"));
   s.push_back(boolean("sph.contact_core", true,
-                      "a short-range repulsion between particles nearer than half their "
-                      "spacing, so that torn material and splash do not interpenetrate and "
-                      "pair (docs/physics.md); false: the report's pair forces alone"));
+                      "2D and 3D: a short-range repulsion between particles nearer than half "
+                      "their spacing at rest, so that torn material and splash do not "
+                      "interpenetrate and pair (docs/physics.md); false: the report's pair "
+                      "forces alone"));
 
   s.push_back(num("time.end_us", 0.4, 0, 1e3, "simulated time (us)", true));
   s.push_back(num("time.min_dt_ratio", 1e-4, 0, 1,

@@ -291,7 +291,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
   init_dissipation(p, cfg);
   cfg.sph.strength = scene.materials.strength;
   scene.materials.derive(p);
-  cfg.sph.core.sound_speed = sph::rest_sound_speeds(p);
+  sph::rest_state_of(p, cfg.sph.core);
 
   io::RunDirectory dir(out_dir);
   dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));

@@ -38,7 +38,7 @@ struct GasRun {
   }
   void start() {
     derive();
-    prm.core.sound_speed = sph::rest_sound_speeds(p);
+    sph::rest_state_of(p, prm.core);
     sph::sort_and_evaluate(p, work, prm, bc, [this](sph::ParticleSet<D>&) { derive(); });
   }
   // Steps to t_end: the CFL step, growing at most by dt_growth per step from dt_first.
