@@ -26,7 +26,7 @@ Setup make_setup(double d_over_dx) {
   s.scene = make_flyer_scene<1>(s.cfg);
   auto& p = s.scene.particles;
   for (std::size_t a = 0; a < p.size(); ++a) p.alpha[a] = p.lambda[a] = 0.0;
-  auto derive = [&s](sph::ParticleSet<1>& q) { s.scene.materials.derive(q); };
+  auto derive = [&s](sph::ParticleSet<1>& q, const std::uint8_t* same) { s.scene.materials.derive(q, same); };
   sph::sort_and_evaluate(p, s.work, s.cfg.sph, s.scene.boundaries, derive);
   for (int k = 0; k < 200; ++k)
     sph::advance(p, s.work, s.cfg.sph, s.scene.boundaries, sph::stable_dt(p, s.work.rates, s.cfg.cfl),
@@ -37,7 +37,7 @@ Setup make_setup(double d_over_dx) {
 void BM_Step(benchmark::State& st) {
   Setup s = make_setup(static_cast<double>(st.range(0)));
   auto& p = s.scene.particles;
-  auto derive = [&s](sph::ParticleSet<1>& q) { s.scene.materials.derive(q); };
+  auto derive = [&s](sph::ParticleSet<1>& q, const std::uint8_t* same) { s.scene.materials.derive(q, same); };
   const double dt = sph::stable_dt(p, s.work.rates, s.cfg.cfl);
   for (auto _ : st) sph::advance(p, s.work, s.cfg.sph, s.scene.boundaries, dt, derive);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(p.size()));

@@ -22,7 +22,7 @@ struct Setup {
   FlyerScene<D> scene;
   sph::StepWorkspace<D> work;
   auto derive() {
-    return [this](sph::ParticleSet<D>& q) { scene.materials.derive(q); };
+    return [this](sph::ParticleSet<D>& q, const std::uint8_t* same) { scene.materials.derive(q, same); };
   }
 };
 

@@ -4,10 +4,12 @@
 // In 1D the particles are kept in x order and each scans outward from its place. In 2D and
 // 3D they are binned by smoothing length into levels a factor 2 apart, each with its
 // own cell grid of cell size h_max(level); every cell knows the largest h among its
-// members. A particle queries each level within h_a + h_max(level) and skips every cell
-// whose box lies farther than h_a + (the cell's largest h): where h varies smoothly the
-// particles it tests are nearly those of a uniform search, so the search stays fast when h
-// varies across the domain (it will with adaptive resolution). Each particle's list is
+// members. A particle queries each level within h_a + h_max(level), a row of cells at a
+// time (one contiguous run of members, their x and h copied in that order), trimming from
+// the row's ends the cells whose box lies farther than h_a + (the cell's largest h): where
+// h varies smoothly the particles it tests are nearly those of a uniform search, so the
+// search stays fast when h varies across the domain (it will with adaptive resolution).
+// Each particle's list is
 // built by that particle alone, in a fixed order (level, cell, particle), so the lists and
 // every sum over them are independent of the number of threads.
 #pragma once
@@ -43,6 +45,9 @@ struct CellLevel {
   Eigen::Array<long, D, 1> dims;
   std::vector<std::uint32_t> start;   // per cell, into `members`; size cells + 1
   std::vector<std::uint32_t> members; // particle indices grouped by cell
+  // x and h of each member, in `members` order: the candidates of a row of cells are read
+  // as one contiguous stream.
+  std::vector<Eigen::Matrix<double, D + 1, 1>> member_xh;
   std::vector<double> cell_h_max;     // the largest h of each cell's members
   Vec<D> lo, hi;                      // the box of the level's members; the grid starts at lo
 };
@@ -135,6 +140,15 @@ void bin_levels(const ParticleSet<D>& p, NeighbourSearch<D>& s) {
     const int l = s.level_of[a];
     s.levels[l].members[cursor[l][cell_of[a]]++] = static_cast<std::uint32_t>(a);
   }
+  for (auto& L : s.levels) {
+    L.member_xh.resize(L.members.size());
+#pragma omp parallel for schedule(static)
+    for (std::size_t q = 0; q < L.members.size(); ++q) {
+      const std::uint32_t b = L.members[q];
+      L.member_xh[q].template head<D>() = p.x[b];
+      L.member_xh[q][D] = p.h[b];
+    }
+  }
 }
 
 // The distance from x to the interval [lo, lo + width) along one axis.
@@ -161,16 +175,14 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
       c1[k] = cell_coord<D>(xa[k] + R, L.lo[k], L.cell, L.dims[k]);
     }
     if (disjoint) continue;
-    // A cell whose box is farther than h_a + its largest h holds no neighbour.
-    auto scan_cell = [&](long c, double gap2) {
-      const double reach_cell = ha + L.cell_h_max[c];
-      if (gap2 >= reach_cell * reach_cell) return;
-      // Branch-free: about half the candidates are neighbours, an unpredictable branch.
-      // Slot cap of `out` takes the writes past the capacity.
-      for (std::uint32_t q = L.start[c]; q < L.start[c + 1]; ++q) {
+    // Branch-free: about half the candidates are neighbours, an unpredictable branch.
+    // Slot cap of `out` takes the writes past the capacity.
+    auto scan = [&](std::uint32_t q0, std::uint32_t q1) {
+      for (std::uint32_t q = q0; q < q1; ++q) {
+        const auto& xh = L.member_xh[q];
+        const double reach = ha + xh[D];
         const std::uint32_t b = L.members[q];
-        const double reach = ha + p.h[b];
-        const bool hit = (p.x[b] - xa).squaredNorm() < reach * reach && b != a;
+        const bool hit = ((xh.template head<D>() - xa).squaredNorm() < reach * reach) & (b != a);
         out[std::min(found, cap)] = b;
         found += hit;
       }
@@ -179,21 +191,28 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
       const double g = gap(xa[k], L.lo[k] + static_cast<double>(i) * L.cell, L.cell);
       return g * g;
     };
+    // A row of cells i0..i1 is one range of `members`. A cell whose box is farther than
+    // h_a + its largest h holds no neighbour: such cells are trimmed from the row's ends
+    // (the inner ones are nearer along the row; one that has none costs only candidates).
+    auto scan_row = [&](long row, double gap2_row) {
+      long i0 = c0[0], i1 = c1[0];
+      auto misses = [&](long i) {
+        const double reach_cell = ha + L.cell_h_max[row + i];
+        return gap2_row + axis_gap2(0, i) >= reach_cell * reach_cell;
+      };
+      while (i0 <= i1 && misses(i0)) ++i0;
+      while (i1 >= i0 && misses(i1)) --i1;
+      if (i0 <= i1) scan(L.start[row + i0], L.start[row + i1 + 1]);
+    };
     if constexpr (D == 1) {
-      for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(i, axis_gap2(0, i));
+      scan_row(0, 0.0);
     } else if constexpr (D == 2) {
-      for (long j = c0[1]; j <= c1[1]; ++j) {
-        const double gy = axis_gap2(1, j);
-        for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(j * L.dims[0] + i, gy + axis_gap2(0, i));
-      }
+      for (long j = c0[1]; j <= c1[1]; ++j) scan_row(j * L.dims[0], axis_gap2(1, j));
     } else {
       for (long k = c0[2]; k <= c1[2]; ++k) {
         const double gz = axis_gap2(2, k);
-        for (long j = c0[1]; j <= c1[1]; ++j) {
-          const double gyz = gz + axis_gap2(1, j);
-          const long row = (k * L.dims[1] + j) * L.dims[0];
-          for (long i = c0[0]; i <= c1[0]; ++i) scan_cell(row + i, gyz + axis_gap2(0, i));
-        }
+        for (long j = c0[1]; j <= c1[1]; ++j)
+          scan_row((k * L.dims[1] + j) * L.dims[0], gz + axis_gap2(1, j));
       }
     }
   }

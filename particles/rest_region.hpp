@@ -5,7 +5,8 @@
 // rates.hpp carries P, v_ab, e_a - e_b or S, all zero. Its state then stays what it is, and
 // so do its neighbours' rates. An evaluation therefore skips a particle when it was quiet
 // at the last evaluation (at rest, every rate exactly zero) and no particle within reach of
-// it was not: the result is bitwise the one of the full computation
+// it was not, and the materials keep the P and c of every particle quiet at the last
+// evaluation (its state is unchanged): the result is bitwise the one of the full computation
 // (`RestRegion.SkippingChangesNothing`), and the cost falls with the fraction still at rest
 // (most of the pellet for most of a run).
 #pragma once
@@ -31,6 +32,11 @@ struct RestRegion {
   // Nothing is known after the particles are reordered.
   void forget() { quiet.clear(); }
   const std::uint8_t* mask() const { return enabled && skipped > 0 ? skip.data() : nullptr; }
+  // The particles the last step left bit for bit as they were: quiet at the last
+  // evaluation (v = 0 and every rate zero); nullptr when that is not known.
+  const std::uint8_t* unchanged(std::size_t n_real) const {
+    return enabled && quiet.size() == n_real ? quiet.data() : nullptr;
+  }
   double skipped_fraction() const { return evaluated > 0 ? skipped_total / evaluated : 0.0; }
 };
 

@@ -46,13 +46,14 @@ struct StepWorkspace {
   int sort_interval = D == 1 ? 0 : 100, steps_since_sort = 0;
 };
 
-// Ghosts, neighbours, the materials' P and c (`derive`, over the real particles; it throws
-// on an unphysical state), and the rates.
+// Ghosts, neighbours, the materials' P and c (`derive(p, unchanged)`, over the real
+// particles, which may keep P and c of those marked unchanged; it throws on an unphysical
+// state), and the rates.
 template <int D, class Derive>
 void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
               const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
-  derive(p);
+  derive(p, w.rest.unchanged(p.n_real));
   double h_max = 0;
   for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
   make_ghosts(p, bc, 2.0 * h_max);
@@ -84,6 +85,7 @@ void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& 
 template <int D>
 double stable_dt(const ParticleSet<D>& p, const Rates<D>& r, double cfl) {
   double dt = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : dt)
   for (std::size_t a = 0; a < p.n_real; ++a) {
     dt = std::min(dt, cfl * p.h[a] / r.v_sig[a]);
     const double acc = r.dv[a].norm();

@@ -113,7 +113,7 @@ TEST(ElasticPrecursor, TravelsAtTheLongitudinalSoundSpeed) {
   }
   p.n_real = p.size();
   p.enable_strength();
-  auto derive = [&b](sph::ParticleSet<1>& q) { b.materials.derive(q); };
+  auto derive = [&b](sph::ParticleSet<1>& q, const std::uint8_t* same) { b.materials.derive(q, same); };
   sph::sort_and_evaluate(p, b.work, b.prm, b.bc, derive);
   double t = 0;
   std::vector<std::pair<double, double>> fronts;

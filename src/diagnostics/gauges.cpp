@@ -47,6 +47,9 @@ Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
 template <int D>
 void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
   std::vector<Reading> now(x_.size());
+  // Each gauge sums in particle order on one thread: the readings do not depend on the
+  // thread count.
+#pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t g = 0; g < x_.size(); ++g) now[g] = read(p, x_[g]);
   if (t_prev_ < 0) {  // the initial state
     prev_ = now;

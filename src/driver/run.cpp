@@ -322,7 +322,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
 
   sph::StepWorkspace<D> work;
   const sph::Boundaries<D>& bc = scene.boundaries;
-  auto derive = [&scene](Particles& q) { scene.materials.derive(q); };
+  auto derive = [&scene](Particles& q, const std::uint8_t* same) { scene.materials.derive(q, same); };
   PairingCheck pairing, pairing_intact;
   const double dx0 = cfg.scene.dx;
   const Totals start = totals(p);
@@ -430,7 +430,7 @@ std::string describe_scene(const deck::Deck& deck, const RunConfig& cfg_in) {
   cfg.sph.strength = scene.materials.strength;
   sph::StepWorkspace<D> work;
   sph::sort_and_evaluate(p, work, cfg.sph, scene.boundaries,
-                         [&scene](sph::ParticleSet<D>& q) { scene.materials.derive(q); });
+                         [&scene](sph::ParticleSet<D>& q, const std::uint8_t* same) { scene.materials.derive(q, same); });
   const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
   // The first step, taken at impact with the full closing speed in v_sig, is about the
   // smallest of an inert run: t_end over it bounds the steps from above.

@@ -48,14 +48,17 @@ struct MaterialModel {
 
   // P and c of the real particles (ghosts copy theirs). A material with strength carries
   // elastic waves at sqrt(c^2 + 4G/(3 rho)): that speed enters the time step and the
-  // viscosity's signal speed.
+  // viscosity's signal speed. A particle marked in `same` keeps its P and c: the last step
+  // left its state bit for bit as it was (rest_region.hpp), and so did the burn if F = 0
+  // (the burn changes only the F and P of particles it ignites).
   template <int D>
-  void derive(sph::ParticleSet<D>& p) const {
+  void derive(sph::ParticleSet<D>& p, const std::uint8_t* same = nullptr) const {
     const std::size_t n = p.n_real;
     std::size_t bad = n;
     std::string why;
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t a = 0; a < n; ++a) {
+      if (same && same[a] && (p.F.empty() || p.F[a] == 0.0)) continue;
       materials::PressureSound s;
       try {
         const double F = p.F.empty() ? 0.0 : p.F[a];

@@ -39,7 +39,7 @@ struct GasRun {
   void start() {
     derive();
     sph::rest_state_of(p, prm.core);
-    sph::sort_and_evaluate(p, work, prm, bc, [this](sph::ParticleSet<D>&) { derive(); });
+    sph::sort_and_evaluate(p, work, prm, bc, [this](sph::ParticleSet<D>&, const std::uint8_t*) { derive(); });
   }
   // Steps to t_end: the CFL step, growing at most by dt_growth per step from dt_first.
   void run_until(double t_end) {
@@ -49,7 +49,7 @@ struct GasRun {
       if (steps == 0 && dt_first > 0) step = std::min(step, dt_first);
       if (steps > 0) step = std::min(step, dt * dt_growth);
       dt = std::min(step, t_end - t);
-      sph::advance(p, work, prm, bc, dt, [this](sph::ParticleSet<D>&) { derive(); });
+      sph::advance(p, work, prm, bc, dt, [this](sph::ParticleSet<D>&, const std::uint8_t*) { derive(); });
       t += dt;
       ++steps;
     }
