@@ -165,6 +165,15 @@ TEST(FlyerScene, CurvedFlyerKeepsThicknessAndMass) {
   EXPECT_GT(apex, -d / 25);  // the first layer sits half a spacing behind the apex
 }
 
+// The contact core is for 2D and 3D (a 1D column keeps its order); sph.contact_core = false
+// turns it off there.
+TEST(FlyerDeck, ContactCoreActsIn2DAnd3DOnly) {
+  EXPECT_TRUE(make_config(deck::Deck::parse(kSmallFlyer2D, "deck", {})).sph.core.enabled);
+  EXPECT_TRUE(make_config(deck::Deck::parse(kSmallFlyer2D, "deck", {"scene.kind=flyer_3d"})).sph.core.enabled);
+  EXPECT_FALSE(make_config(deck::Deck::parse(kSmallFlyer2D, "deck", {"sph.contact_core=false"})).sph.core.enabled);
+  EXPECT_FALSE(make_config(deck::Deck::parse(test::kInertDeck, "deck", {})).sph.core.enabled);
+}
+
 TEST(FlyerDeck, TwoAndThreeDimensionalKeysAreChecked) {
   auto error_of = [](const std::vector<std::string>& sets) -> std::string {
     try {
