@@ -156,11 +156,13 @@ inline double gap(double x, double lo, double width) {
   return x < lo ? lo - x : (x > lo + width ? x - lo - width : 0.0);
 }
 
-// Appends to out[0..cap) the neighbours of real particle a; returns how many there are
-// (possibly more than cap, in which case only cap were stored). out[cap] is scratch.
+// 2D and 3D (1D: find_neighbours_1d). Appends to out[0..cap) the neighbours of real
+// particle a; returns how many there are (possibly more than cap, in which case only cap
+// were stored). out[cap] is scratch.
 template <int D>
 std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s, std::size_t a,
                             std::uint32_t* out, std::size_t cap) {
+  static_assert(D > 1);
   std::size_t found = 0;
   const Vec<D> xa = p.x[a];
   const double ha = p.h[a];
@@ -204,9 +206,7 @@ std::size_t find_neighbours(const ParticleSet<D>& p, const NeighbourSearch<D>& s
       while (i1 >= i0 && misses(i1)) --i1;
       if (i0 <= i1) scan(L.start[row + i0], L.start[row + i1 + 1]);
     };
-    if constexpr (D == 1) {
-      scan_row(0, 0.0);
-    } else if constexpr (D == 2) {
+    if constexpr (D == 2) {
       for (long j = c0[1]; j <= c1[1]; ++j) scan_row(j * L.dims[0], axis_gap2(1, j));
     } else {
       for (long k = c0[2]; k <= c1[2]; ++k) {

@@ -83,6 +83,24 @@ void init_dissipation(sph::ParticleSet<D>& p, const RunConfig& c) {
   }
 }
 
+// The scene's initial state as the step needs it: the switches, the strength, P and c, and
+// the contact core's rest state. cfg is the run's copy.
+template <int D>
+void prepare_scene(FlyerScene<D>& scene, RunConfig& cfg) {
+  init_dissipation(scene.particles, cfg);
+  cfg.sph.strength = scene.materials.strength;
+  scene.materials.derive(scene.particles);
+  sph::rest_state_of(scene.particles, cfg.sph.core);
+}
+
+// The step's `derive`: the scene's materials.
+template <int D>
+auto derive_of(const FlyerScene<D>& scene) {
+  return [&scene](sph::ParticleSet<D>& q, const std::uint8_t* unchanged) {
+    scene.materials.derive(q, unchanged);
+  };
+}
+
 template <int D>
 std::string vector_text(const sph::Vec<D>& x) {
   if constexpr (D == 1) return fmt::format("{:.6g}", x[0]);
@@ -288,10 +306,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
   RunConfig cfg = cfg_in;
   FlyerScene<D> scene = make_flyer_scene<D>(cfg);
   Particles& p = scene.particles;
-  init_dissipation(p, cfg);
-  cfg.sph.strength = scene.materials.strength;
-  scene.materials.derive(p);
-  sph::rest_state_of(p, cfg.sph.core);
+  prepare_scene(scene, cfg);
 
   io::RunDirectory dir(out_dir);
   dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
@@ -322,7 +337,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg_in, const std:
 
   sph::StepWorkspace<D> work;
   const sph::Boundaries<D>& bc = scene.boundaries;
-  auto derive = [&scene](Particles& q, const std::uint8_t* same) { scene.materials.derive(q, same); };
+  const auto derive = derive_of(scene);
   PairingCheck pairing, pairing_intact;
   const double dx0 = cfg.scene.dx;
   const Totals start = totals(p);
@@ -426,11 +441,9 @@ std::string describe_scene(const deck::Deck& deck, const RunConfig& cfg_in) {
   RunConfig cfg = cfg_in;
   FlyerScene<D> scene = make_flyer_scene<D>(cfg);
   auto& p = scene.particles;
-  init_dissipation(p, cfg);
-  cfg.sph.strength = scene.materials.strength;
+  prepare_scene(scene, cfg);
   sph::StepWorkspace<D> work;
-  sph::sort_and_evaluate(p, work, cfg.sph, scene.boundaries,
-                         [&scene](sph::ParticleSet<D>& q, const std::uint8_t* same) { scene.materials.derive(q, same); });
+  sph::sort_and_evaluate(p, work, cfg.sph, scene.boundaries, derive_of(scene));
   const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
   // The first step, taken at impact with the full closing speed in v_sig, is about the
   // smallest of an inert run: t_end over it bounds the steps from above.
