@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -63,8 +64,9 @@ double arrival_or_throw(const std::vector<double>& t, const std::vector<double>&
 }
 
 GaugeError compare_gauge(const std::string& name, const std::vector<double>& t_test,
-                         const std::vector<double>& P_test, const std::vector<double>& t_ref,
-                         const std::vector<double>& P_ref, const CompareOptions& opt) {
+                         const std::vector<double>& P_test, double peak_test,
+                         const std::vector<double>& t_ref, const std::vector<double>& P_ref,
+                         double peak_ref, const CompareOptions& opt) {
   if (P_test.size() != t_test.size() || P_ref.size() != t_ref.size())
     throw std::runtime_error(gauge_label(name) + ": pressure and time series differ in length");
   GaugeError g;
@@ -91,8 +93,8 @@ GaugeError compare_gauge(const std::string& name, const std::vector<double>& t_t
   g.e_a = std::sqrt(num / den);
 
   // Eq. 3.3; the reference reached P_trig, so its peak is positive when P_trig is.
-  g.P_max_test = *std::max_element(P_test.begin(), P_test.end());
-  g.P_max_ref = *std::max_element(P_ref.begin(), P_ref.end());
+  g.P_max_test = std::max(peak_test, *std::max_element(P_test.begin(), P_test.end()));
+  g.P_max_ref = std::max(peak_ref, *std::max_element(P_ref.begin(), P_ref.end()));
   g.e_M = std::abs(g.P_max_ref - g.P_max_test) / g.P_max_ref;
   return g;
 }
@@ -154,6 +156,22 @@ GaugeTable read_gauges_csv(const std::string& path) {
   return table;
 }
 
+GaugeTable read_run_gauges(const std::string& dir) {
+  GaugeTable table = read_gauges_csv(dir + "/gauges.csv");
+  const std::string max_path = dir + "/gauges_max.csv";
+  if (!std::ifstream(max_path)) return table;
+  const GaugeTable maxima = read_gauges_csv(max_path);
+  if (maxima.names != table.names)
+    fail(max_path, 1, "its gauges differ from those of gauges.csv");
+  for (const auto& col : maxima.P) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (double x : col)
+      if (!std::isnan(x)) m = std::max(m, x);
+    table.peak.push_back(m);
+  }
+  return table;
+}
+
 double arrival_time(const std::vector<double>& t, const std::vector<double>& P, double P_trig) {
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (P[k] < P_trig) continue;
@@ -178,10 +196,16 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& P, d
 RunError compare_runs(const GaugeTable& test, const GaugeTable& ref, const CompareOptions& opt) {
   for (const auto& name : ref.names) column(test, name, "test");  // throws on a missing gauge
   RunError run;
+  constexpr double none = -std::numeric_limits<double>::infinity();
   for (std::size_t g = 0; g < test.names.size(); ++g) {
     const auto& name = test.names[g];
-    run.gauges.push_back(
-        compare_gauge(name, test.t, test.P[g], ref.t, column(ref, name, "reference"), opt));
+    const auto r = static_cast<std::size_t>(
+        std::find(ref.names.begin(), ref.names.end(), name) - ref.names.begin());
+    run.gauges.push_back(compare_gauge(name, test.t, test.P[g],
+                                       test.peak.empty() ? none : test.peak[g], ref.t,
+                                       column(ref, name, "reference"),
+                                       ref.peak.empty() || r >= ref.peak.size() ? none : ref.peak[r],
+                                       opt));
   }
   if (run.gauges.empty()) throw std::runtime_error("compare_runs: no gauges");
   run.E_a = mean(run.gauges, &GaugeError::e_a);      // Eq. 3.5

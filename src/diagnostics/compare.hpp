@@ -10,11 +10,18 @@ struct GaugeTable {
   std::vector<double> t;
   std::vector<std::string> names;           // column names without "P_" and "mm", e.g. "0.02"
   std::vector<std::vector<double>> P;       // P[gauge][sample]
+  // Each gauge's largest pressure over the run when it is known beyond the samples (a run's
+  // gauges_max.csv); empty: the samples' largest.
+  std::vector<double> peak;
 };
 
 // Reads gauges.csv (header t_us,P_<pos>mm,...). Throws std::runtime_error naming the file
 // and line on a malformed table.
 GaugeTable read_gauges_csv(const std::string& path);
+
+// A run directory's gauges.csv, with the peaks of its gauges_max.csv where it has one (the
+// largest reading between samples: e_M then sees a spike the samples step over).
+GaugeTable read_run_gauges(const std::string& dir);
 
 struct CompareOptions {
   double P_trig = 1.0;  // GPa: a shock has arrived where P first reaches this (Eq. 3.1)

@@ -17,7 +17,9 @@ Gauges::Gauges(std::vector<double> depths_mm, double interval_us, bool follow_ma
       follow_(follow_material),
       pellet_(pellet_material),
       P_(depth_.size()),
-      F_(depth_.size()) {}
+      F_(depth_.size()),
+      P_max_(depth_.size()),
+      running_max_(depth_.size(), -std::numeric_limits<double>::infinity()) {}
 
 template <int D>
 Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
@@ -60,11 +62,20 @@ void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
     const double w = span > 0 ? (next_ - t_prev_) / span : 1.0;
     t_.push_back(next_);
     for (std::size_t g = 0; g < x_.size(); ++g) {
-      P_[g].push_back((1 - w) * prev_[g].P + w * now[g].P);
+      const double P = (1 - w) * prev_[g].P + w * now[g].P;
+      P_[g].push_back(P);
       F_[g].push_back((1 - w) * prev_[g].F + w * now[g].F);
+      const double peak = std::isnan(P) ? running_max_[g] : std::max(running_max_[g], P);
+      P_max_[g].push_back(std::isinf(peak) ? std::numeric_limits<double>::quiet_NaN() : peak);
+      // The next interval starts at this sample.
+      running_max_[g] = std::isnan(P) ? -std::numeric_limits<double>::infinity() : P;
     }
     next_ = static_cast<double>(t_.size()) * interval_;
   }
+  // This step's reading belongs to the interval that ends at the next sample. NaN (no pellet
+  // particle in reach) does not count.
+  for (std::size_t g = 0; g < x_.size(); ++g)
+    if (!std::isnan(now[g].P)) running_max_[g] = std::max(running_max_[g], now[g].P);
   if (follow_)
     for (std::size_t g = 0; g < x_.size(); ++g)
       x_[g] += 0.5 * (t - t_prev_) * (prev_[g].v + now[g].v);
@@ -94,5 +105,6 @@ template void Gauges::sample<3>(const sph::ParticleSet<3>&, double);
 
 std::string Gauges::csv() const { return table(t_, depth_, P_, 'P'); }
 std::string Gauges::csv_F() const { return table(t_, depth_, F_, 'F'); }
+std::string Gauges::csv_max() const { return table(t_, depth_, P_max_, 'P'); }
 
 }  // namespace ignis::diagnostics
