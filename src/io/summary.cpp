@@ -33,6 +33,21 @@ void set_reaction_figures(Json& s, const ReactionFigures* r) {
   s.set("t_det_us", r->detonated ? Json(r->t_det_us) : Json());
   s.set("f_d", r->f_d);
   Json rx(Json::Object{});
+  rx.set("detonation_rule", r->rule);
+  auto outcome = [](const ReactionFigures::Outcome& o) {
+    Json j(Json::Object{});
+    j.set("detonated", o.detonated);
+    j.set("L_run_mm", o.detonated ? Json(o.L_run_mm) : Json());
+    j.set("t_det_us", o.detonated ? Json(o.t_det_us) : Json());
+    return j;
+  };
+  rx.set("front", outcome(r->front));
+  rx.set("front.depth_mm", r->front_depth_mm, true);
+  rx.set("front.speed_mm_us", r->front_speed, true);
+  rx.set("first_burnt", outcome(r->first_burnt));
+  rx.set("D_CJ_mm_us", r->D_CJ);
+  rx.set("P_CJ_GPa", r->P_CJ);
+  rx.set("e0_kJ_g", r->e0);
   rx.set("F0max", r->F0max);
   rx.set("substeps_max", r->substeps_limit);
   rx.set("substeps.max", r->substeps_max, true);

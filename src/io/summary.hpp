@@ -18,8 +18,17 @@ struct PairingFigure {
 
 struct ReactionFigures {
   double max_F = 0;
-  bool detonated = false;
+  bool detonated = false;  // by `rule`
   double L_run_mm = 0, t_det_us = 0, f_d = 0;
+  std::string rule;
+  // Each rule's outcome (src/scene/detonation_front.hpp, reaction.hpp).
+  struct Outcome {
+    bool detonated = false;
+    double L_run_mm = 0, t_det_us = 0;
+  };
+  Outcome front, first_burnt;
+  double front_depth_mm = 0, front_speed = 0;  // the front where the run ended, its last speed
+  double D_CJ = 0, P_CJ = 0, e0 = 0;  // the CJ state from the pellet's rest energy e0
   double F0max = 0;
   long substeps_limit = 0, substeps_max = 0;
   double substeps_mean = 0, substeps_mean_of_step_max = 0;

@@ -15,11 +15,25 @@ const Material& reactive(const Material& m) {
 }
 }  // namespace
 
-Reaction::Reaction(const ReactionConfig& cfg, const Material& explosive, int material)
+Reaction::Reaction(const ReactionConfig& cfg, const Material& explosive, int material,
+                   double rest_energy)
     : ig_(*reactive(explosive).burn),
       eos_(*explosive.explosive()),
       cfg_(cfg),
-      pellet_(material) {}
+      pellet_(material),
+      rest_energy_(rest_energy),
+      cj_(materials::chapman_jouguet(eos_, rest_energy)),
+      front_(cfg.front, cj_.D, material) {}
+
+bool Reaction::detonated() const {
+  return cfg_.detonation == DetonationRule::front ? front_.detonated() : first_burnt_.detonated;
+}
+double Reaction::L_run() const {
+  return cfg_.detonation == DetonationRule::front ? front_.L_run() : first_burnt_.L_run;
+}
+double Reaction::t_det() const {
+  return cfg_.detonation == DetonationRule::front ? front_.t_det() : first_burnt_.t_det;
+}
 
 template <int D>
 void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
@@ -59,12 +73,9 @@ void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours
   for (std::size_t a = 0; a < p.n_real; ++a) {
     if (p.material[a] != pellet_) continue;
     max_F_ = std::max(max_F_, p.F[a]);
-    if (!detonated_ && p.F[a] >= 1.0) {
-      detonated_ = true;
-      L_run_ = p.x0[a][0];
-      t_det_ = t;
-    }
+    if (!first_burnt_.detonated && p.F[a] >= 1.0) first_burnt_ = {true, p.x0[a][0], t};
   }
+  front_.observe(p, t);
 }
 
 // Section 4.3: F replaced by its Shepard average (Eq. 2.5) over pellet neighbours, where
@@ -98,7 +109,7 @@ void Reaction::smooth(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbou
   }
 }
 
-double Reaction::f_d() const { return detonated_ ? cfg_.L0 / L_run_ : max_F_ - 1.0; }
+double Reaction::f_d() const { return detonated() ? cfg_.L0 / L_run() : max_F_ - 1.0; }
 
 }  // namespace ignis
 

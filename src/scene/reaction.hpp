@@ -1,17 +1,23 @@
 // The Ignition & Growth burn of the pellet's particles after each hydro step, and what the
 // report measures of it: max F, detonation, run distance, time to detonation, f_d (Eq. 5.1).
 //
-// Detonation (the report's Eq. 5.1 does not define it further): the first time any pellet
-// particle burns completely (F = 1; the burn integrator ends a step exactly at 1). L_run is
-// that particle's initial depth below the impact surface (x0) (a Lagrangian coordinate, like the
-// gauges), t_det the time. f_d = max F - 1 without detonation, L0 / L_run with it.
+// Detonation (the report's Eq. 5.1 does not define it further), by the deck's rule:
+// - front (default): the shock front on the axis reaches the detonation speed and keeps it
+//   (detonation_front.hpp); L_run is the depth where it did, as a Pop plot measures it;
+// - first_burnt (the report's reading): the first time any pellet particle burns completely
+//   (F = 1; the burn integrator ends a step exactly at 1); L_run is that particle's initial
+//   depth below the impact surface (x0), t_det the time.
+// Both are followed in every run; f_d = max F - 1 without detonation, L0 / L_run with it,
+// by the chosen rule.
 #pragma once
 #include <vector>
 
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "src/deck/config.hpp"
+#include "src/materials/detonation.hpp"
 #include "src/materials/ignition_growth.hpp"
+#include "src/scene/detonation_front.hpp"
 #include "src/scene/material_table.hpp"
 
 namespace ignis {
@@ -27,8 +33,10 @@ struct SubstepStats {
 
 class Reaction {
  public:
-  // Burns the particles of `material`, an explosive of the table with a reaction rate.
-  Reaction(const ReactionConfig& cfg, const Material& explosive, int material);
+  // Burns the particles of `material`, an explosive of the table with a reaction rate, at
+  // rest with specific energy `rest_energy` (which sets its CJ state).
+  Reaction(const ReactionConfig& cfg, const Material& explosive, int material,
+           double rest_energy);
 
   // Burns every real pellet particle over dt at its post-step (rho, e); updates F and P.
   // `neighbours` (the step's last lists) are used only by the optional smoothing.
@@ -37,10 +45,21 @@ class Reaction {
             double t_end_of_step);
 
   double max_F() const { return max_F_; }
-  bool detonated() const { return detonated_; }
-  double L_run() const { return L_run_; }    // mm; meaningful when detonated
-  double t_det() const { return t_det_; }    // us
+  // By the deck's rule.
+  bool detonated() const;
+  double L_run() const;  // mm; meaningful when detonated
+  double t_det() const;  // us
   double f_d() const;
+  // By each rule.
+  struct FirstBurnt {
+    bool detonated = false;
+    double L_run = 0, t_det = 0;
+  };
+  const FirstBurnt& first_burnt() const { return first_burnt_; }
+  const DetonationFront& front() const { return front_; }
+  const materials::CjState& cj() const { return cj_; }
+  double rest_energy() const { return rest_energy_; }  // kJ/g, the pellet's at t = 0
+  DetonationRule rule() const { return cfg_.detonation; }
   double F0max() const { return ig_.F0max; }
   const SubstepStats& substeps() const { return stats_; }
   long last_step_max() const { return last_step_max_; }
@@ -54,8 +73,11 @@ class Reaction {
   materials::HnsEos eos_;
   ReactionConfig cfg_;
   int pellet_;
-  double max_F_ = 0, L_run_ = 0, t_det_ = 0;
-  bool detonated_ = false;
+  double rest_energy_;
+  materials::CjState cj_;
+  double max_F_ = 0;
+  FirstBurnt first_burnt_;
+  DetonationFront front_;
   SubstepStats stats_;
   long last_step_max_ = 0;
   std::vector<double> F_old_, w_sum_, F_sum_;
