@@ -49,7 +49,9 @@ int compare_command(const std::vector<std::string>& dirs, double P_trig, double 
   using namespace ignis::diagnostics;
   const std::string ref_dir = dirs.back();
   const GaugeTable ref =
-      filter_post_shock(read_gauges_csv(ref_dir + "/gauges.csv"), ref_filter_ns * 1e-3, P_trig);
+      ref_filter_ns > 0
+          ? filter_post_shock(read_gauges_csv(ref_dir + "/gauges.csv"), ref_filter_ns * 1e-3, P_trig)
+          : read_run_gauges(ref_dir);
   const CompareOptions opt{P_trig, t_end};
   std::vector<RunError> errors;
   ignis::io::Json out(ignis::io::Json::Object{});
@@ -59,7 +61,7 @@ int compare_command(const std::vector<std::string>& dirs, double P_trig, double 
   out.set("ref_filter_ns", ref_filter_ns);
   ignis::io::Json::Array runs;
   for (std::size_t r = 0; r + 1 < dirs.size(); ++r) {
-    const RunError e = compare_runs(read_gauges_csv(dirs[r] + "/gauges.csv"), ref, opt);
+    const RunError e = compare_runs(read_run_gauges(dirs[r]), ref, opt);
     fmt::print("{}\n  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10}\n", dirs[r], "gauge_mm", "e_a",
                "e_M", "dt_ns", "t_s_us", "P_max");
     ignis::io::Json run(ignis::io::Json::Object{});
@@ -124,6 +126,7 @@ int main(int argc, char** argv) {
   std::string vary, critical, criterion = "detonates";
   double tol = 0.01;
   int jobs = std::max(1u, std::thread::hardware_concurrency());
+  int check_points = 4;
   auto* sweep = app.add_subcommand("sweep", "many runs with one key varied; critical-value search");
   sweep->add_option("deck", deck_path, "the TOML deck")->required();
   auto* vary_opt = sweep->add_option("--vary", vary, "key=a:b:step: run every value");
@@ -133,6 +136,11 @@ int main(int argc, char** argv) {
   sweep->add_option("--tol", tol, "bracket width that ends --critical")->capture_default_str();
   sweep->add_option("--criterion", criterion, "detonates (f_d > 0) or within_L0 (f_d >= 1)")
       ->capture_default_str();
+  sweep->add_option("--check", check_points,
+                    "--critical: runs beside the final bracket that check the outcome is "
+                    "monotonic (half above, half below, 2 tol apart)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sweep->add_option("--jobs", jobs, "cases run at once (default: the cores)")
       ->check(CLI::PositiveNumber);
   sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
@@ -182,7 +190,7 @@ int main(int argc, char** argv) {
       ignis::SweepOptions opt{deck_path, sets,
                               out_dir.empty() ? "runs/sweep-" + std::filesystem::path(deck_path).stem().string()
                                               : out_dir,
-                              jobs};
+                              jobs, check_points};
       if (!vary.empty()) {
         const auto [key, r] = parse_range("--vary", vary, 3);
         validate(key, r[0]);

@@ -200,6 +200,22 @@ int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, d
     lo = new_lo;
     hi = new_hi;
   }
+  std::vector<double> checks;
+  for (int k = 1; k <= (opt.check_points + 1) / 2; ++k) checks.push_back(hi + 2.0 * k * tol);
+  for (int k = 1; k <= opt.check_points / 2; ++k) checks.push_back(lo - 2.0 * k * tol);
+  std::vector<std::string> offenders;
+  if (!checks.empty()) {
+    const auto round = run_cases(opt, key, checks);
+    all.insert(all.end(), round.begin(), round.end());
+    for (const auto& r : round)
+      if (passes(r) != (r.value > hi)) offenders.push_back(fmt::format("{:g} {}", r.value, passes(r) ? "passes" : "fails"));
+  }
+  for (const auto& r : all)
+    if (r.value > hi && !passes(r)) offenders.push_back(fmt::format("{:g} fails", r.value));
+  std::sort(offenders.begin(), offenders.end());
+  offenders.erase(std::unique(offenders.begin(), offenders.end()), offenders.end());
+  monotonic = monotonic && offenders.empty();
+  std::sort(all.begin(), all.end(), [](const CaseResult& a, const CaseResult& b) { return a.value < b.value; });
   write_csv(opt.out + "/sweep.csv", key, all);
   io::Json j(io::Json::Object{});
   j.set("key", key);
@@ -210,10 +226,15 @@ int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, d
   j.set("tol", tol);
   j.set("runs", static_cast<long>(all.size()));
   j.set("monotonic", monotonic);
+  io::Json::Array off;
+  for (const auto& o : offenders) off.emplace_back(o);
+  j.set("not_monotonic_at", io::Json(std::move(off)));
+  j.set("check_points", static_cast<long>(checks.size()));
   std::ofstream(opt.out + "/critical.json") << j.dump();
   fmt::print("critical {} = {:.4f} (bracket {:.4f} .. {:.4f}, {} runs, criterion {}){}\n", key,
              0.5 * (lo + hi), lo, hi, all.size(), criterion_name(criterion),
-             monotonic ? "" : " -- outcome not monotonic in the key: see sweep.csv");
+             monotonic ? fmt::format(", monotonic over {} checks beside the bracket", checks.size())
+                       : " -- outcome NOT monotonic in the key: see critical.json and sweep.csv");
   return 0;
 }
 

@@ -11,6 +11,10 @@ struct SweepOptions {
   std::vector<std::string> sets;  // --set overrides applied to every case
   std::string out;                // the sweep's directory: sweep.csv, critical.json, cases
   int jobs = 1;                   // cases run at once
+  // --critical: after the bisection, this many runs beside the bracket (half above it at
+  // hi + 2k tol, which must pass, half below at lo - 2k tol, which must fail) check that
+  // the outcome is monotonic in the key there.
+  int check_points = 4;
 };
 
 // What the criterion of a critical-velocity search asks of one run.
