@@ -90,6 +90,20 @@ double work_rate(double m_b, const Vec<D>& vab, const Vec<D>& g) {
   return -(0.5 * m_b * vab.dot(g));
 }
 
+// v_ab . r_ab of the two particles' velocities reconstructed at the pair's midpoint, as the
+// viscosity sees it: v_a - phi/2 G_a r_ab and v_b + phi/2 G_b r_ab (G = dv_k/dx_l), phi van
+// Leer's limiter of the projections r.G_a.r and r.G_b.r, with the whole jump back for a
+// close approach (r_over_spacing < 1/2, dissipation.hpp). Swapping a and b gives the same
+// value bit for bit (the limiter takes the two projections in a fixed order).
+template <int D>
+double reconstructed_approach(const Vec<D>& vab, const Vec<D>& rab, const Tensor<D>& G_a,
+                              const Tensor<D>& G_b, double r_over_spacing) {
+  const double ga = rab.dot(G_a * rab), gb = rab.dot(G_b * rab);
+  const double phi = van_leer(std::min(ga, gb), std::max(ga, gb)) *
+                     close_approach_factor(r_over_spacing);
+  return (vab - (0.5 * phi) * ((G_a + G_b) * rab)).dot(rab);
+}
+
 // The pair's d(ln rho_a)/dt (Eq. 2.24 over rho): V_b v_ab . r_ab F, V_b = m_b / rho_b.
 inline double density_rate(double volume_b, double vdotr, double F) {
   return volume_b * (vdotr * F);

@@ -16,6 +16,8 @@ struct ParticleSet {
   // integrated state
   std::vector<Vec<D>> x, v;
   std::vector<double> rho, e, alpha, lambda;
+  // div v at the last evaluation (the Cullen-Dehnen switch's time derivative of it)
+  std::vector<double> div_v;
   // deviatoric stress and equivalent plastic strain; empty when no material has strength
   std::vector<Tensor<D>> S;
   std::vector<double> eps_p;
@@ -47,6 +49,7 @@ struct ParticleSet {
         field("energy", &P::e, G::copy, T::intensive),
         field("alpha", &P::alpha, G::copy, T::intensive),
         field("lambda", &P::lambda, G::copy, T::intensive),
+        field("velocity_divergence", &P::div_v, G::copy, T::intensive),
         field(nullptr, &P::S, G::tensor, T::intensive, true),  // written as its von Mises norm
         field("plastic_strain", &P::eps_p, G::copy, T::intensive, true),
         field("mass", &P::m, G::copy, T::extensive),
@@ -140,6 +143,10 @@ struct Rates {
   std::vector<double> spacing;  // the contact core's s_a (rates.hpp)
   std::vector<double> e_thermal;  // the energy conduction acts on (rates.hpp)
   std::vector<Tensor<D>> S_over_rho2, R_tensile;  // strength; Monaghan's R (2000)
+  // The velocity reconstruction (dissipation.hpp): dv_k/dx_l and the local spacing
+  // (m / rho)^(1/D), for real and ghost particles.
+  std::vector<Tensor<D>> grad_v;
+  std::vector<double> local_spacing;
 
   void resize(std::size_t n_real, std::size_t n_all, std::size_t entries, bool strength) {
     dv.assign(n_real, Vec<D>::Zero());

@@ -82,13 +82,48 @@ struct PairTerms {
   bool tensile = false;     // Monaghan's tensile correction
   bool conduction = false;  // artificial conduction: some particle has lambda > 0
   bool xsph = false;        // chi > 0
+  bool reconstruct = false; // the viscosity sees the limited reconstruction of v_ab
 };
 
 template <int D>
 PairTerms pair_terms_of(const ParticleSet<D>& p, const SphParams& prm) {
   return {p.has_strength(), prm.core.enabled, prm.tensile.enabled,
           std::any_of(p.lambda.begin(), p.lambda.end(), [](double l) { return l > 0.0; }),
-          prm.xsph_chi > 0.0};
+          prm.xsph_chi > 0.0, prm.dissipation.reconstruct};
+}
+
+// dv_k/dx_l of every particle (ghosts from their origin's, through the image) and its local
+// spacing (m / rho)^(1/D), for the viscosity's reconstruction and the Cullen-Dehnen switch:
+// the SPH gradient -sum_b V_b F v_ab r_ab^T over all neighbours (the flow's, across
+// materials too). A particle marked in `skip` is at rest among particles at rest: zero.
+template <int D>
+void velocity_gradients(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
+                        const std::uint8_t* skip) {
+  const std::size_t n = p.n_real;
+  r.grad_v.resize(p.size());
+  r.local_spacing.resize(p.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    Tensor<D> grad = Tensor<D>::Zero();
+    if (!(skip && skip[a]))
+      for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+        const std::uint32_t b = nl.index[k];
+        const Vec<D> rab = p.x[a] - p.x[b];
+        const double h_ab = 0.5 * (p.h[a] + p.h[b]);
+        const double F = Wendland<D>::value_and_gradient(rab.norm(), h_ab).F;
+        grad += pair::velocity_gradient<D>(p.m[b] / p.rho[b], F, p.v[a] - p.v[b], rab);
+      }
+    r.grad_v[a] = grad;
+  }
+  for (std::size_t k = 0; k < p.n_ghost(); ++k)
+    r.grad_v[n + k] = imaged<D>(r.grad_v[p.origin[k]], GhostRule::tensor, p.image[k]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    const double volume = p.m[a] / p.rho[a];
+    if constexpr (D == 1) r.local_spacing[a] = volume;
+    else if constexpr (D == 2) r.local_spacing[a] = std::sqrt(volume);
+    else r.local_spacing[a] = std::cbrt(volume);
+  }
 }
 
 // The loop over the real particles and their neighbours for one set of pair terms T.
@@ -101,6 +136,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
   const std::size_t n = p.n_real;
   const bool has_failed = !p.failed.empty();
   const double eps = prm.dissipation.epsilon;
+  const double beta_ratio = prm.dissipation.beta_ratio;
   const double chi = prm.xsph_chi;
   const double core_radius = prm.core.radius;
   const double tensile_exponent = prm.tensile.exponent;
@@ -138,8 +174,13 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       const bool torn = has_failed && (p.failed[a] | p.failed[b]);
       const bool coupled = (same && !torn) || !prm.contact_no_tension;
 
-      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), c_ab, inv_rho_ab, h_ab,
-                                  vdotr, r2, eps);
+      double vdotr_visc = vdotr;
+      if constexpr (T.reconstruct)
+        vdotr_visc = pair::reconstructed_approach<D>(
+            vab, rab, r.grad_v[a], r.grad_v[b],
+            dist / (0.5 * (r.local_spacing[a] + r.local_spacing[b])));
+      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), beta_ratio, c_ab, inv_rho_ab,
+                                  h_ab, vdotr_visc, r2, eps);
       Vec<D> g = pair::pressure_force<D>(r.P_over_rho2[a], r.P_over_rho2[b], Pi, F, rab, coupled);
       if constexpr (T.strength)
         if (coupled && (str || strength_of(prm, p.material[b])))
@@ -190,7 +231,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
 // up one flag at a time (the flags in the order of PairTerms' members).
 template <PairTerms T = PairTerms{}, int Flag = 0, class Fn>
 void with_pair_terms(const PairTerms& want, Fn&& f) {
-  if constexpr (Flag == 5) {
+  if constexpr (Flag == 6) {
     f.template operator()<T>();
   } else {
     constexpr auto set = [](PairTerms t, bool on) {
@@ -198,26 +239,30 @@ void with_pair_terms(const PairTerms& want, Fn&& f) {
       else if constexpr (Flag == 1) t.core = on;
       else if constexpr (Flag == 2) t.tensile = on;
       else if constexpr (Flag == 3) t.conduction = on;
-      else t.xsph = on;
+      else if constexpr (Flag == 4) t.xsph = on;
+      else t.reconstruct = on;
       return t;
     };
     const bool on = Flag == 0   ? want.strength
                     : Flag == 1 ? want.core
                     : Flag == 2 ? want.tensile
                     : Flag == 3 ? want.conduction
-                                : want.xsph;
+                    : Flag == 4 ? want.xsph
+                                : want.reconstruct;
     if (on) with_pair_terms<set(T, true), Flag + 1>(want, f);
     else with_pair_terms<set(T, false), Flag + 1>(want, f);
   }
 }
 
 // The rates of the real particles of p over the neighbour lists nl (see pair_loop); the
-// optional pair terms are chosen here, once per call.
+// optional pair terms are chosen here, once per call. `gradients_ready`: r holds the
+// velocity gradients of this state already (velocity_gradients).
 template <int D>
 void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams& prm,
-                   Rates<D>& r, const std::uint8_t* skip = nullptr) {
+                   Rates<D>& r, const std::uint8_t* skip = nullptr, bool gradients_ready = false) {
   r.resize(p.n_real, p.size(), nl.entries(), p.has_strength());
   particle_factors(p, prm, r);
+  if (prm.dissipation.reconstruct && !gradients_ready) velocity_gradients(p, nl, r, skip);
   with_pair_terms(pair_terms_of(p, prm),
                   [&]<PairTerms T>() { pair_loop<D, T>(p, nl, prm, r, skip); });
 }

@@ -44,7 +44,30 @@ struct StepWorkspace {
   // reorder costs an extra evaluation). 1D particles barely change their order, and the 1D
   // search keeps its own: they are sorted once.
   int sort_interval = D == 1 ? 0 : 100, steps_since_sort = 0;
+  // The time from the last evaluation to this one (0: the same state again, as after a
+  // reorder), over which the Cullen-Dehnen switch takes the rate of change of div v.
+  double since_last_evaluation = 0;
 };
+
+// The Cullen-Dehnen alpha of every real particle (and of its ghosts) from div v now (the
+// trace of the velocity gradient of this evaluation) and at the last one, dt before
+// (recorded by the particle): alpha acts in this evaluation's forces already.
+template <int D>
+void update_cullen_dehnen(ParticleSet<D>& p, const Rates<D>& r, const DissipationParams& d,
+                          double dt) {
+  const std::size_t n = p.n_real;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    const double div_v = r.grad_v[a].trace();
+    p.alpha[a] = cullen_dehnen_alpha(p.alpha[a], div_v, p.div_v[a], dt, p.h[a], p.c[a],
+                                     d.alpha_max, d.decay_C);
+    p.div_v[a] = div_v;
+  }
+  for (std::size_t k = 0; k < p.n_ghost(); ++k) {
+    p.alpha[n + k] = p.alpha[p.origin[k]];
+    p.div_v[n + k] = p.div_v[p.origin[k]];
+  }
+}
 
 // Ghosts, neighbours, the materials' P and c (`derive(p, unchanged)`, over the real
 // particles, which may keep P and c of those marked unchanged; it throws on an unphysical
@@ -60,8 +83,15 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   w.rest.enabled = prm.skip_rest;
   find_skippable(p, 2.0 * h_max, w.rest);
   build_neighbours(p, w.search, w.neighbours, w.rest.mask());
-  compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask());
-  if (prm.dissipation.variable) {
+  const bool gradients = prm.dissipation.reconstruct || prm.dissipation.mode == Switch::cullen_dehnen;
+  if (gradients) {
+    velocity_gradients(p, w.neighbours, w.rates, w.rest.mask());
+    if (prm.dissipation.mode == Switch::cullen_dehnen && w.since_last_evaluation > 0.0)
+      update_cullen_dehnen(p, w.rates, prm.dissipation, w.since_last_evaluation);
+  }
+  w.since_last_evaluation = 0.0;
+  compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask(), gradients);
+  if (prm.dissipation.variable()) {
     switch_rates(p, w.rates, prm.dissipation, w.dalpha, w.dlambda);
   } else {
     w.dalpha.assign(p.n_real, 0.0);
@@ -118,6 +148,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;
   const bool strength = p.has_strength();
+  const bool integrated_switch = prm.dissipation.mode != Switch::cullen_dehnen;
   const Rates<D>& r = w.rates;
   w.v_start.assign(p.v.begin(), p.v.begin() + static_cast<long>(n));
   w.e_start.assign(p.e.begin(), p.e.begin() + static_cast<long>(n));
@@ -148,14 +179,17 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
       update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, false);
     }
   }
+  w.since_last_evaluation = dt;
   evaluate(p, w, prm, bc, derive);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     p.v[a] = w.v_half[a] + h * r.dv[a];
     p.rho[a] = w.rho_half[a] * std::exp(h * r.dlnrho[a]);
     if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
-    p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
-    p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
+    if (integrated_switch) {  // the Cullen-Dehnen switch set alpha in the evaluation
+      p.alpha[a] = w.alpha_half[a] + h * w.dalpha[a];
+      p.lambda[a] = w.lambda_half[a] + h * w.dlambda[a];
+    }
     if (strength) update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, true);
     w.v_half[a] = 0.5 * (w.v_start[a] + p.v[a]);  // now the time-centred velocity
   }

@@ -63,7 +63,9 @@ double impulse(const diagnostics::GaugeTable& g, std::size_t gauge) {
 
 TEST(Flyer2D, PeriodicSliceReproducesTheOneDimensionalGauges) {
   const std::string d1 = test::fresh_dir("slice_1d"), d2 = test::fresh_dir("slice_2d");
-  ASSERT_EQ(test::run_deck(test::kInertDeck, {"time.end_us=0.1", "output.snapshots=false"}, d1).exit_code, 0);
+  // The same h / dx in both (the 1D default is 2, the 2D one 1.5).
+  ASSERT_EQ(test::run_deck(test::kInertDeck, {"time.end_us=0.1", "output.snapshots=false",
+                                              "resolution.h_over_dx=1.5"}, d1).exit_code, 0);
   auto sets = kSlice2D;
   sets.push_back("time.end_us=0.1");
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, d2).exit_code, 0);
@@ -197,8 +199,10 @@ namespace {
 // Skipping the region at rest changes nothing: the gauges and every field of the last
 // snapshot are bitwise those of the full computation, in 2D with strength and reaction,
 // and a good part of the particle-evaluations was skipped (the pellet ahead of the shock:
-// 0.54 in 2D and 0.43 in 1D when written; > 0.2 is asserted, so that the test fails if the
-// skipping stops skipping).
+// 0.54 in 2D and 0.43 in 1D when written with the report's VAD, whose alpha = 0 ahead of
+// the shock kept the kernel's numerical precursor from spreading; 0.15 and 0.08 with the
+// static alpha = 1 of issue 10, the 1D kernel reaching 4 spacings: > 0.05 is asserted, so
+// that the test fails if the skipping stops skipping).
 void expect_skipping_changes_nothing(const std::string& deck, std::vector<std::string> sets,
                                      const std::string& name) {
   const std::string on = test::fresh_dir(name + "_skip"), off = test::fresh_dir(name + "_full");
@@ -216,7 +220,7 @@ void expect_skipping_changes_nothing(const std::string& deck, std::vector<std::s
         << field;
   const double skipped = summary(on).at("rest_skipped_fraction").number();
   std::printf("%s: %.3f of the particle-evaluations skipped\n", name.c_str(), skipped);
-  EXPECT_GT(skipped, 0.2);
+  EXPECT_GT(skipped, 0.05);
   EXPECT_EQ(summary(off).at("rest_skipped_fraction").number(), 0.0);
 }
 

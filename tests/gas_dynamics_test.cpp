@@ -129,40 +129,70 @@ TEST(Sedov, OctantWithSymmetryPlanesMatchesTheFullBox) {
 
 namespace {
 
-// Sod's tube as a scene from its deck (examples/verification/sod_1d.toml, dx = 0.01): the run
-// directory's last snapshot against the exact Riemann solution. The density L1 over
-// |x| < 0.5 was 0.0137 when written (tools/verify_gas.py, an independent Python solver, gives
-// the same); bound 0.02. Both star pressures within 3 % (measured: +2.3 % left, +1.4 % right
-// at this spacing; the left one is issue 10's), medians over the middle of each plateau.
+// Sod's tube as a scene from its deck (examples/verification/sod_1d.toml) at dx = 0.0025 (800
+// particles): the run directory's last snapshot against the exact Riemann solution, every
+// plateau and both waves. The solution depends on t / dx alone (nothing else sets a length),
+// so a coarse run is an early one: at dx = 0.01 (t / dx = 20) the left star region is still
+// in its start-up transient (+4 % there); at t / dx = 80 it has settled (issue 10, bench/
+// RESULTS.md). Measured when written: L1(rho) 0.0046; p* -0.42 % left, +0.26 % right; rho*
+// -0.42 % left, +0.48 % right; the shock 0.0054 and the contact 0.0048 behind (1 h).
+// Bounds: each star state to 1 % (the issue's), L1 0.01, the positions to 1.5 h = 0.0075,
+// the front's half width (a viscous front is 3 h wide, its midpoint found to a spacing).
 TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
   const std::string dir = ignis::test::fresh_dir("sod_deck");
   const auto out = run_simulation(
-      deck::Deck::load(std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml"), dir,
-      nullptr);
+      deck::Deck::load(std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml",
+                       {"gas.dx=0.0025"}),
+      dir, nullptr);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const std::string last = dir + "/snapshots/0004.h5";
   const auto x = ignis::test::read_dataset(last, "position"), rho = ignis::test::read_dataset(last, "density");
   const auto P = ignis::test::read_dataset(last, "pressure");
   const RiemannProblem sod = sod_problem();
+  const double t = 0.2;
+  const auto star_left = sample(sod, 0.5), star_right = sample(sod, 1.2);  // x/t in each
   double l1 = 0;
   int n = 0;
-  std::vector<double> left, right;
+  std::vector<double> pl, pr, rl, rr;
+  std::vector<std::pair<double, double>> profile;
   for (std::size_t a = 0; a < rho.size(); ++a) {
     const double xa = x[3 * a];
+    profile.emplace_back(xa, rho[a]);
     if (std::abs(xa) >= 0.5) continue;
-    l1 += std::abs(rho[a] - sample(sod, xa / 0.2).rho);
+    l1 += std::abs(rho[a] - sample(sod, xa / t).rho);
     ++n;
-    if (xa > 0.03 && xa < 0.14) left.push_back(P[a]);
-    if (xa > 0.23 && xa < 0.31) right.push_back(P[a]);
+    if (xa > 0.03 && xa < 0.14) pl.push_back(P[a]), rl.push_back(rho[a]);
+    if (xa > 0.23 && xa < 0.31) pr.push_back(P[a]), rr.push_back(rho[a]);
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  const double p_star = sample(sod, 0.5).P;  // x/t = 0.5 lies in the star region
-  EXPECT_LT(l1 / n, 0.02);
-  EXPECT_NEAR(median(left), p_star, 0.03 * p_star);
-  EXPECT_NEAR(median(right), p_star, 0.03 * p_star);
+  std::sort(profile.begin(), profile.end());
+  // The last x (from the left) where rho is above `level`, between `from` and `to`.
+  auto crossing = [&](double level, double from, double to) {
+    double at = from;
+    for (const auto& [xa, r] : profile)
+      if (xa > from && xa < to && r > level) at = xa;
+    return at;
+  };
+  const double shock = crossing(0.5 * (star_right.rho + 0.125), 0.2, 0.5);
+  const double contact = crossing(0.5 * (star_left.rho + star_right.rho), 0.1, 0.3);
+  // The shock from the mass flux across it into gas at rest, the contact at u*.
+  const double u_star = star_state(sod).u;
+  const double S = star_right.rho * u_star / (star_right.rho - 0.125) * t, C = u_star * t;
+  std::printf("Sod dx = 0.0025: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, "
+              "shock %+.4f, contact %+.4f\n",
+              l1 / n, 100 * (median(pl) / star_left.P - 1), 100 * (median(pr) / star_right.P - 1),
+              100 * (median(rl) / star_left.rho - 1), 100 * (median(rr) / star_right.rho - 1),
+              shock - S, contact - C);
+  EXPECT_LT(l1 / n, 0.01);
+  EXPECT_NEAR(median(pl), star_left.P, 0.01 * star_left.P);
+  EXPECT_NEAR(median(pr), star_right.P, 0.01 * star_right.P);
+  EXPECT_NEAR(median(rl), star_left.rho, 0.01 * star_left.rho);
+  EXPECT_NEAR(median(rr), star_right.rho, 0.01 * star_right.rho);
+  EXPECT_NEAR(shock, S, 0.0075);
+  EXPECT_NEAR(contact, C, 0.0075);
 }
 
 }  // namespace

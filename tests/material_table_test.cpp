@@ -17,12 +17,14 @@ namespace {
 // and 0.2 mm, where the burn (F < 0.02 there) has not yet changed the front and the pulse
 // (40 ns long) still holds the impact pressure: arrival times of the 1 GPa level, each
 // within about h / Us (1 ns) of the front's centre, so the speed over 0.1 mm (25 ns) is good
-// to 4 %; 3 % is asserted (when written: 0.24 %, 5.870 against 5.884 mm/us).
+// to 4 %; 3 % is asserted (when written: 0.24 %, 5.870 against 5.884 mm/us at d/dx = 20
+// with the report's VAD; +0.4 % at d/dx = 40 with the static alpha = 1 of issue 10, whose
+// wider front at the deck's d/dx = 20 is still forming at 0.1 mm, 20 h from the impact).
 TEST(MaterialTable, SecondExplosiveFromADeckShocksAtItsHugoniotSpeed) {
   const std::string dir = test::fresh_dir("pbx9404");
   const std::string deck = std::string(IGNIS_SOURCE_DIR) + "/examples/1d/flyer_pbx9404.toml";
   const auto out = run_simulation(
-      deck::Deck::load(deck, {"time.end_us=0.06", "gauges.positions_mm=[0.1, 0.2]",
+      deck::Deck::load(deck, {"time.end_us=0.06", "gauges.positions_mm=[0.1, 0.2]", "resolution.d_over_dx=40",
                               "gauges.interval_ns=0.05", "output.snapshots=false"}),
       dir, nullptr);
   ASSERT_EQ(out.exit_code, 0) << out.exit;

@@ -96,7 +96,7 @@ struct Forces {
 template <int D>
 Forces<D> forces(const Particle<D>& a, const Particle<D>& b, bool coupled, double eps) {
   const PairValues<D> q = pair_values(a, b);
-  const double Pi = viscosity(q.alpha_ab, q.c_ab, q.inv_rho_ab, q.h_ab, q.vdotr, q.r2, eps);
+  const double Pi = viscosity(q.alpha_ab, 2.0, q.c_ab, q.inv_rho_ab, q.h_ab, q.vdotr, q.r2, eps);
   const double inv_W_ref = pair::tensile_reference<D>(1.5);
   return {pair::pressure_force<D>(a.P_over_rho2(), b.P_over_rho2(), 0.0, q.F, q.rab, coupled),
           pair::pressure_force<D>(a.P_over_rho2(), b.P_over_rho2(), Pi, q.F, q.rab, coupled),
@@ -171,16 +171,16 @@ TEST(PairTerms, PressureForceByHand) {
 TEST(PairTerms, ViscosityByHand) {
   // alpha = 1, c = 2, rho_ab = 2, h = 1, v.r = -1, r^2 = 1, eps = 0: mu = -1,
   // Pi = (-1 * 2 * -1 + 2 * 1) / 2 = 2.
-  EXPECT_EQ(viscosity(1.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.0), 2.0);
+  EXPECT_EQ(viscosity(1.0, 2.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.0), 2.0);
   // eps = 0.1: mu = -1 / 1.01, Pi = (2 mu + 2 mu^2) / 2 = -mu + mu^2.
   const double mu = -1.0 / 1.01;
-  EXPECT_NEAR(viscosity(1.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.1), -mu + mu * mu, 1e-15);
+  EXPECT_NEAR(viscosity(1.0, 2.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.1), -mu + mu * mu, 1e-15);
   // alpha = 0.5, c = 3, rho_ab = 4, h = 2, v.r = -0.5, r^2 = 0.75, eps = 0:
   // mu = -1 / 0.75 = -4/3, Pi = (0.5 * 3 * 4/3 + 16/9) / 4 = (2 + 16/9) / 4 = 17/18.
-  EXPECT_NEAR(viscosity(0.5, 3.0, 0.25, 2.0, -0.5, 0.75, 0.0), 17.0 / 18.0, 1e-15);
+  EXPECT_NEAR(viscosity(0.5, 2.0, 3.0, 0.25, 2.0, -0.5, 0.75, 0.0), 17.0 / 18.0, 1e-15);
   // Receding or sliding pairs: none.
-  EXPECT_EQ(viscosity(1.0, 2.0, 0.5, 1.0, 1.0, 1.0, 0.1), 0.0);
-  EXPECT_EQ(viscosity(1.0, 2.0, 0.5, 1.0, 0.0, 1.0, 0.1), 0.0);
+  EXPECT_EQ(viscosity(1.0, 2.0, 2.0, 0.5, 1.0, 1.0, 1.0, 0.1), 0.0);
+  EXPECT_EQ(viscosity(1.0, 2.0, 2.0, 0.5, 1.0, 0.0, 1.0, 0.1), 0.0);
   // The viscous force of the first case: -(0 + 2) F r_ab, repulsive for F < 0.
   EXPECT_EQ(pair::pressure_force<1>(0.0, 0.0, 2.0, -0.25, Vec<1>(-2.0), true), Vec<1>(-1.0));
 }
@@ -193,7 +193,7 @@ TEST(PairTerms, ViscosityDampsApproachAndHeats) {
   for (int trial = 0; trial < 300; ++trial) {
     const Particle<3> a = random_particle<3>(rng), b = random_particle<3>(rng);
     const PairValues<3> q = pair_values(a, b);
-    const double Pi = viscosity(q.alpha_ab, q.c_ab, q.inv_rho_ab, q.h_ab, q.vdotr, q.r2, 0.1);
+    const double Pi = viscosity(q.alpha_ab, 2.0, q.c_ab, q.inv_rho_ab, q.h_ab, q.vdotr, q.r2, 0.1);
     if (q.vdotr >= 0) {
       EXPECT_EQ(Pi, 0.0);
       continue;
@@ -438,3 +438,47 @@ TEST(PairTerms, TermsOfAScene) {
 }
 
 }  // namespace
+
+// beta = beta_ratio alpha (issue 10's default 4): alpha = 1, c = 2, rho_ab = 2, h = 1,
+// v.r = -1, r^2 = 1, eps = 0: mu = -1, Pi = (-1 * 2 * -1 + 4 * 1) / 2 = 3.
+TEST(PairTerms, ViscosityWithItsOwnBeta) {
+  EXPECT_EQ(viscosity(1.0, 4.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.0), 3.0);
+  EXPECT_EQ(viscosity(1.0, 0.0, 2.0, 0.5, 1.0, -1.0, 1.0, 0.0), 1.0);  // the linear term alone
+}
+
+// The reconstructed approach (Rosswog 2020): zero in a linear flow, the whole jump where the
+// two gradients disagree in sign, and the same value for a-b as for b-a, bit for bit.
+TEST(PairTerms, ReconstructionCancelsALinearFlowAndKeepsAJump) {
+  const Tensor<2> G = (Tensor<2>() << -0.3, 0.1, 0.2, -0.5).finished();  // dv_k/dx_l
+  const Vec<2> xa(0.2, -0.1), xb(0.9, 0.4);
+  const Vec<2> va = G * xa, vb = G * xb;  // v = G x: linear, the same gradient everywhere
+  const Vec<2> rab = xa - xb, vab = va - vb;
+  EXPECT_NEAR(pair::reconstructed_approach<2>(vab, rab, G, G, 1.0), 0.0, 1e-15);
+  EXPECT_NE(vab.dot(rab), 0.0);
+  // Opposite projected gradients (an extremum of the flow, as inside a shock's ringing):
+  // the limiter gives 0, the jump is the particles' own.
+  const Tensor<2> Gb = -G;
+  EXPECT_EQ(pair::reconstructed_approach<2>(vab, rab, G, Gb, 1.0), vab.dot(rab));
+  // A close approach (r < 1/2 spacing) gets the jump back smoothly: at 0.2 spacing,
+  // exp(-(0.3 / 0.2)^2) = 0.105 of the reconstruction is left.
+  const double full = vab.dot(rab), at_02 = pair::reconstructed_approach<2>(vab, rab, G, G, 0.2);
+  EXPECT_NEAR(at_02, full * (1 - std::exp(-2.25)), 1e-14);
+  // Swapping a and b.
+  const Tensor<2> G2 = (Tensor<2>() << -0.7, 0.05, 0.0, -0.2).finished();
+  EXPECT_EQ(pair::reconstructed_approach<2>(vab, rab, G, G2, 0.8),
+            pair::reconstructed_approach<2>(-vab, -rab, G2, G, 0.8));
+}
+
+// Cullen & Dehnen's alpha: at once to the target where compression sets in, else a decay
+// to it over tau = h / (decay_C c); no rise where the flow expands.
+TEST(Dissipation, CullenDehnenRisesAtOnceAndDecaysOverTau) {
+  const double h = 0.01, c = 2.0, dt = 1e-4, alpha_max = 1.0, C = 0.1;
+  // div v from -10 to -110 over dt: A = 1e6, (2h)^2 A = 400 = 100 c^2 -> 100/101 alpha_max.
+  EXPECT_NEAR(cullen_dehnen_alpha(0.0, -110.0, -10.0, dt, h, c, alpha_max, C), 100.0 / 101.0, 1e-12);
+  // Steady flow: the target is 0, alpha decays by exp(-dt C c / h).
+  EXPECT_NEAR(cullen_dehnen_alpha(0.5, -50.0, -50.0, dt, h, c, alpha_max, C),
+              0.5 * std::exp(-dt * C * c / h), 1e-15);
+  // Expanding (div v > 0), however fast div v changes: no source.
+  EXPECT_NEAR(cullen_dehnen_alpha(0.5, 10.0, 200.0, dt, h, c, alpha_max, C),
+              0.5 * std::exp(-dt * C * c / h), 1e-15);
+}

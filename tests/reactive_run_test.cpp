@@ -11,6 +11,7 @@
 #include "src/deck/config.hpp"
 #include "src/io/json.hpp"
 #include "src/materials/detonation.hpp"
+#include "src/scene/detonation_front.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ignis;
@@ -50,17 +51,28 @@ diagnostics::GaugeTable read_F(const std::string& path) {
 
 }  // namespace
 
+// Gauges every 0.1 mm from 0.1 to 2.5 mm, as a deck list.
+std::string gauges_every_tenth() {
+  std::string list = "gauges.positions_mm=[";
+  for (int k = 1; k <= 25; ++k) list += fmt::format("{}{:.1f}", k > 1 ? "," : "", 0.1 * k);
+  return list + "]";
+}
+
 TEST(Reaction, DetectsDetonationAndItsRunDistance) {
-  // Gauges every 0.1 mm record F; the first to see complete burn (F >= 0.999) must sit
-  // within one gauge spacing of the detector's L_run, which comes from the first particle
-  // to reach F = 1 - an independent reading of the same event.
+  // The report's rule (reaction.detonation = first_burnt): gauges every 0.1 mm record F; the
+  // first to see complete burn (F >= 0.999) must sit within one gauge spacing of the
+  // detector's L_run, which comes from the first particle to reach F = 1 - an independent
+  // reading of the same event.
   std::vector<std::string> depths;
   for (int k = 1; k <= 25; ++k) depths.push_back(fmt::format("{:.1f}", 0.1 * k));
   std::string list = "gauges.positions_mm=[";
   for (std::size_t k = 0; k < depths.size(); ++k) list += (k ? "," : "") + depths[k];
   list += "]";
   const std::string dir = test::fresh_dir("detonates");
-  const auto out = test::run_deck(kReactiveDeck, {"resolution.d_over_dx=10", list}, dir);
+  const auto out = test::run_deck(kReactiveDeck, {"resolution.d_over_dx=10", list,
+                                                  "flyer.velocity_km_s=2.8",
+                                                  "reaction.detonation=first_burnt"},
+                                  dir);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const io::Json s = summary_of(dir);
   ASSERT_TRUE(s.at("detonated").boolean());
@@ -81,6 +93,44 @@ TEST(Reaction, DetectsDetonationAndItsRunDistance) {
   EXPECT_NEAR(first_time, t_det, 0.03);  // the shock crosses 0.1 mm in ~0.015 us
 }
 
+TEST(Reaction, FrontRuleFindsWhereTheShockReachesTheDetonationSpeed) {
+  // The default rule: the front on the axis at 0.95 D_CJ over 0.1 mm. An independent
+  // reading: the shock's arrival (1 GPa) at gauges every 0.1 mm gives the speed over each
+  // 0.1 mm; L_run must lie within one gauge spacing of the first gauge interval from which
+  // on every interval runs at 0.95 D_CJ or faster, and the first-F = 1 depth, kept beside
+  // it, is shallower (full burn first appears behind the shock, PHYSICS-NOTES).
+  const std::string dir = test::fresh_dir("front_rule");
+  const auto out = test::run_deck(kReactiveDeck, {"resolution.d_over_dx=10",
+                                                  gauges_every_tenth(),
+                                                  "flyer.velocity_km_s=2.8"},
+                                  dir);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const io::Json s = summary_of(dir);
+  ASSERT_TRUE(s.at("detonated").boolean());
+  const double L_run = s.at("L_run_mm").number();
+  const io::Json& rx = s.at("reaction");
+  const double D_CJ = rx.at("D_CJ_mm_us").number();
+  EXPECT_NEAR(D_CJ, materials::chapman_jouguet(materials::hns4(materials::EnergyForm::standard,
+                                                             materials::LowDensityCorrection::power),
+                                               rx.at("e0_kJ_g").number()).D,
+              1e-9);
+  const auto g = diagnostics::read_gauges_csv(dir + "/gauges.csv");
+  std::vector<double> arrival;
+  for (const auto& P : g.P) arrival.push_back(diagnostics::arrival_time(g.t, P, 1.0));
+  std::size_t from = arrival.size();  // the first interval of the fast run to the end
+  for (std::size_t k = arrival.size() - 1; k-- > 0;) {
+    if (arrival[k] < 0 || arrival[k + 1] < 0) break;
+    if (0.1 / (arrival[k + 1] - arrival[k]) < 0.95 * D_CJ) break;
+    from = k;
+  }
+  ASSERT_LT(from, arrival.size() - 2) << "the gauges never saw a detonation";
+  const double gauge_L = 0.1 * static_cast<double>(from + 1) + 0.05;  // the interval's centre
+  std::printf("front rule: L_run %.4f mm, gauges %.4f mm, first F = 1 at %.4f mm\n", L_run,
+              gauge_L, rx.at("first_burnt").at("L_run_mm").number());
+  EXPECT_NEAR(L_run, gauge_L, 0.1);
+  EXPECT_LT(rx.at("first_burnt").at("L_run_mm").number(), L_run);
+}
+
 TEST(Reaction, FailureToDetonateGivesNegativeIndicator) {
   const std::string dir = test::fresh_dir("fails");
   const auto out = test::run_deck(kReactiveDeck,
@@ -97,9 +147,11 @@ TEST(Reaction, FailureToDetonateGivesNegativeIndicator) {
 }
 
 TEST(Reaction, CoarseRunDetonatesAboveAndFailsBelowABracket) {
-  // d = 50 um at d/dx = 10: its critical velocity (criterion f_d > 0) is 1.44 km/s
-  // (measured by bisection to 0.0125 km/s; 1.87 at d/dx = 20, the report's Table 5.1 has
-  // 2.2: coarse runs are the more sensitive). Both ends are 0.25 km/s from it.
+  // d = 50 um at d/dx = 10: its critical velocity (criterion f_d > 0, the front rule) is
+  // 2.55 km/s (measured by bisection to 0.0125 km/s: ignis sweep
+  // examples/1d/flyer_reactive.toml --critical flyer.velocity_km_s=1.5:3.2 --tol 0.0125
+  // --set resolution.d_over_dx=10). The report's Table 5.1 has 2.2: at 5 h per flyer
+  // thickness the smeared front loses the pulse's peak. Both ends are 0.25 km/s from it.
   auto detonates = [](double v) {
     const std::string dir = test::fresh_dir(fmt::format("bracket_{}", v));
     const auto out = test::run_deck(kReactiveDeck, {"resolution.d_over_dx=10",
@@ -108,8 +160,8 @@ TEST(Reaction, CoarseRunDetonatesAboveAndFailsBelowABracket) {
     EXPECT_EQ(out.exit_code, 0) << out.exit;
     return summary_of(dir).at("f_d").number() > 0;
   };
-  EXPECT_FALSE(detonates(1.2));
-  EXPECT_TRUE(detonates(1.7));
+  EXPECT_FALSE(detonates(2.3));
+  EXPECT_TRUE(detonates(2.8));
 }
 
 TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
@@ -224,4 +276,82 @@ TEST(Reaction, BurnRatioSmoothingRemovesParticleNoise) {
   const double plain = noise(false), smooth = noise(true);
   EXPECT_GT(plain, 0.0);
   EXPECT_LT(smooth, 0.25 * plain) << "plain " << plain << ", smoothed " << smooth;
+}
+
+// The front rule of detonation (src/scene/detonation_front.hpp) on made-up particle sets: a
+// 1D column whose particles are "shocked" (P above the front's threshold) up to a depth that
+// follows a chosen trajectory.
+namespace {
+
+struct FrontColumn {
+  ignis::sph::ParticleSet<1> p;
+  explicit FrontColumn(double dx, double length) {
+    const auto n = static_cast<std::size_t>(length / dx);
+    p.resize(n);
+    p.n_real = n;
+    for (std::size_t a = 0; a < n; ++a) {
+      p.x[a][0] = (static_cast<double>(a) + 0.5) * dx;
+      p.h[a] = 2 * dx;
+      p.material[a] = 1;
+    }
+    p.record_initial_positions();
+  }
+  // Particles shallower than X are shocked (5 GPa), the rest at rest.
+  void shock_to(double X) {
+    for (std::size_t a = 0; a < p.n_real; ++a) p.P[a] = p.x0[a][0] < X ? 5.0 : 0.0;
+  }
+};
+
+}  // namespace
+
+TEST(DetonationFront, FindsWhereTheSpeedJumpsToTheDetonationSpeed) {
+  // The front runs at 0.6 D up to 0.5 mm and at D beyond. The windowed speed (0.05 mm)
+  // reaches 0.95 D within one window past 0.5 mm; L_run is the window's centre there, so
+  // within a window of 0.5 mm; the jump must then hold over 0.1 mm, which it does.
+  const double D = 7.0, dx = 0.001;
+  FrontColumn col(dx, 2.0);
+  ignis::DetonationFront front({1.0, 0.95, 0.05, 0.1}, D, 1);
+  const double t_jump = 0.5 / (0.6 * D);
+  for (double t = 0; t < t_jump + 1.0 / D; t += 2e-5) {
+    const double X = t < t_jump ? 0.6 * D * t : 0.5 + D * (t - t_jump);
+    col.shock_to(X);
+    front.observe(col.p, t);
+  }
+  ASSERT_TRUE(front.detonated());
+  EXPECT_NEAR(front.L_run(), 0.5, 0.05);
+  EXPECT_NEAR(front.speed(), D, 0.01 * D);
+  EXPECT_NEAR(front.t_det(), t_jump, 0.05 / (0.6 * D));
+}
+
+TEST(DetonationFront, AFrontThatStallsOrRunsSlowNeverDetonates) {
+  const double D = 7.0, dx = 0.001;
+  // 0.9 D throughout (a strong shock, below the fraction).
+  FrontColumn slow(dx, 2.0);
+  ignis::DetonationFront f1({1.0, 0.95, 0.05, 0.1}, D, 1);
+  for (double t = 0; t < 1.5 / (0.9 * D); t += 2e-5) {
+    slow.shock_to(0.9 * D * t);
+    f1.observe(slow.p, t);
+  }
+  EXPECT_FALSE(f1.detonated());
+  EXPECT_NEAR(f1.speed(), 0.9 * D, 0.02 * D);
+  // A burst at D to 0.13 mm (fast over 0.08 mm past the first window, less than the 0.1 mm
+  // it must hold), then a stall: a face
+  // burning out as the shock dies.
+  FrontColumn burst(dx, 2.0);
+  ignis::DetonationFront f2({1.0, 0.95, 0.05, 0.1}, D, 1);
+  for (double t = 0; t < 0.2; t += 2e-5) {
+    burst.shock_to(std::min(D * t, 0.13));
+    f2.observe(burst.p, t);
+  }
+  EXPECT_FALSE(f2.detonated());
+  // Other materials' particles do not count: a flyer's shocked particles are no front.
+  FrontColumn other(dx, 2.0);
+  for (auto& m : other.p.material) m = 0;
+  ignis::DetonationFront f3({1.0, 0.95, 0.05, 0.1}, D, 1);
+  for (double t = 0; t < 0.2; t += 2e-5) {
+    other.shock_to(D * t);
+    f3.observe(other.p, t);
+  }
+  EXPECT_FALSE(f3.detonated());
+  EXPECT_TRUE(f3.trajectory().empty());
 }

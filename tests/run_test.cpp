@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "src/diagnostics/gauges.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ignis;
@@ -70,12 +71,13 @@ TEST(Run, WritesTheRunDirectory) {
   const std::string csv = test::read_file(dir + "/gauges.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_us,P_0.02mm,P_0.05mm");
   const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
-  // 0.1 us sampled every 0.5 ns: 201 rows including t = 0.
-  EXPECT_EQ(table.t.size(), 201u);
+  // 0.1 us sampled every 0.05 ns: 2001 rows including t = 0.
+  EXPECT_EQ(table.t.size(), 2001u);
+  EXPECT_TRUE(fs::exists(dir + "/gauges_max.csv"));
   const std::string s = test::read_file(dir + "/summary.json");
   EXPECT_NE(s.find("\"exit\": \"ok\""), std::string::npos);
   EXPECT_NE(s.find("\"thickness_um\": 50"), std::string::npos);  // the deck, echoed
-  EXPECT_NE(s.find("\"mode\": \"variable\""), std::string::npos);  // with defaults filled
+  EXPECT_NE(s.find("\"mode\": \"static\""), std::string::npos);  // with defaults filled
 }
 
 TEST(Run, ImaginarySoundSpeedStopsLoudlyAndKeepsTheLastSnapshot) {
@@ -157,4 +159,38 @@ TEST(Run, GaugeFramesAgreeOnArrivalAheadOfAnyMotion) {
   const double moving = arrival("material"), fixed = arrival("space");
   EXPECT_GT(moving, 0.02);
   EXPECT_NEAR(moving, fixed, 5e-5);
+}
+
+// A gauge keeps the largest pressure it read between two samples: a spike that lasts one
+// step between samples is in gauges_max.csv, not in the samples.
+TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
+  sph::ParticleSet<1> p;
+  p.resize(5);
+  p.n_real = 5;
+  for (std::size_t a = 0; a < 5; ++a) {
+    p.x[a][0] = 0.1 * (static_cast<double>(a) - 2.0);
+    p.h[a] = 0.1;
+    p.m[a] = 0.1;
+    p.rho[a] = 1.0;
+    p.material[a] = 1;
+  }
+  diagnostics::Gauges g({0.0}, 1.0, false, 1);  // one gauge at 0, a sample every 1 us
+  auto at = [&](double P, double t) {
+    for (auto& x : p.P) x = P;
+    g.sample(p, t);
+  };
+  at(1.0, 0.0);
+  at(1.0, 0.4);
+  at(9.0, 0.5);  // the spike, between the samples at 0 and 1
+  at(1.0, 0.6);
+  at(2.0, 1.0);
+  at(2.0, 1.7);
+  at(3.0, 2.0);
+  ASSERT_EQ(g.times().size(), 3u);
+  EXPECT_DOUBLE_EQ(g.pressures()[0][1], 2.0);        // the sample at 1 us: no spike in it
+  EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][0], 1.0);  // t = 0
+  EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][1], 9.0);  // (0, 1]: the spike
+  EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][2], 3.0);  // (1, 2]: its end sample
+  const std::string csv = g.csv_max();
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_us,P_0mm");
 }

@@ -28,8 +28,8 @@ class InertImpact : public ::testing::Test {
     dir_ = test::fresh_dir("shock_test");
     const auto outcome = test::run_deck(
         test::kInertDeck,
-        {"resolution.d_over_dx=40", "time.end_us=0.045", "gauges.interval_ns=0.1",
-         "gauges.positions_mm=[0.02, 0.1]", "output.snapshots=false"},
+        {"resolution.d_over_dx=80", "time.end_us=0.045", "gauges.interval_ns=0.1",
+         "gauges.positions_mm=[0.02, 0.04, 0.12]", "output.snapshots=false"},
         dir_);
     ASSERT_EQ(outcome.exit_code, 0) << outcome.exit;
     table_ = diagnostics::read_gauges_csv(dir_ + "/gauges.csv");
@@ -47,8 +47,8 @@ TEST_F(InertImpact, PlateauPressureMatchesImpedanceMatch) {
   ASSERT_NEAR(match.target.P, match.flyer.P, 1e-9);
   // The plateau at the 0.02 mm gauge lasts from the shock's arrival (~5 ns) until the
   // release from the flyer's free rear surface arrives (~20 ns). Averaged from 4 ns after
-  // arrival (past the shock's rise, ~3h/Us) to 18 ns. The 2 % bound is the issue's; the
-  // post-shock ringing left by VAD at d/dx = 40 is about +-1 %, and its mean much less.
+  // arrival (past the shock's rise, ~3h/Us) to 18 ns. The 2 % bound is the issue's; at
+  // d/dx = 80 the mean is +0.95 % (the front's overshoot, +0.7 % at its peak, inside it).
   const auto& t = table_.t;
   const auto& P = table_.P[0];
   const double arrival = diagnostics::arrival_time(t, P, 0.5 * match.target.P);
@@ -64,15 +64,19 @@ TEST_F(InertImpact, PlateauPressureMatchesImpedanceMatch) {
 TEST_F(InertImpact, ShockSpeedMatchesTheHugoniot) {
   const auto match = expected_impact();
   // The gauges follow the material, so the time between the shock's arrivals at initial
-  // depths 0.02 and 0.1 mm is their distance over Us, the speed relative to the material
+  // depths 0.04 and 0.12 mm is their distance over Us, the speed relative to the material
   // ahead. Arrival is timed at half the plateau pressure, the same point on a steady
   // profile at both gauges; the release from the flyer's rear catches the front only
-  // beyond 0.15 mm (measured), so the front is steady in between.
+  // beyond 0.15 mm (measured), so the front is steady in between. Measured: 4.0582 against
+  // 4.0576 mm/us. From 0.02 mm it is 0.8 % slower: the front is still forming there, 32 h
+  // from the impact, and a coarser run forms it later still (d/dx = 40: 4.5 %). 1 % is
+  // asserted: the front's steady width, about 2 ns here, changing by 10 % between the
+  // gauges would move the arrival by 0.2 ns of the 20 ns.
   const double Ptr = 0.5 * match.target.P;
-  const double t1 = diagnostics::arrival_time(table_.t, table_.P[0], Ptr);
-  const double t2 = diagnostics::arrival_time(table_.t, table_.P[1], Ptr);
+  const double t1 = diagnostics::arrival_time(table_.t, table_.P[1], Ptr);
+  const double t2 = diagnostics::arrival_time(table_.t, table_.P[2], Ptr);
   ASSERT_GT(t1, 0);
   ASSERT_GT(t2, t1);
-  EXPECT_NEAR(0.08 / (t2 - t1), match.target.Us, 0.02 * match.target.Us)
+  EXPECT_NEAR(0.08 / (t2 - t1), match.target.Us, 0.01 * match.target.Us)
       << "Hugoniot Us = " << match.target.Us << " mm/us";
 }

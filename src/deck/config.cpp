@@ -78,6 +78,12 @@ void read_geometry(const deck::Deck& d, FlyerSceneConfig& s) {
   }
 }
 
+// h / dx where the deck leaves it: the lattice's kernel-gradient moment
+// sum_b V_b (x_b - x_a) dW/dx_a, 1 in the continuum, is 0.988 in 1D at h = 1.5 dx (waves and
+// decaying shocks run 1.2 % slow: 3.4 ns late at 0.9 mm whatever d/dx) and 0.996 at 2 dx; on
+// square and cubic lattices it is within 0.3 % at 1.5 dx already (docs/physics.md).
+double default_h_over_dx(int dimension) { return dimension == 1 ? 2.0 : 1.5; }
+
 // A verification problem's set-up; the flyer's keys and the reaction have no place in it.
 void read_gas(const deck::Deck& d, RunConfig& c) {
   auto& s = c.scene;
@@ -101,7 +107,6 @@ RunConfig make_config(const deck::Deck& d) {
   auto& s = c.scene;
   s.kind = d.string("scene.kind");
   s.pellet_length = d.number("pellet.length_mm");
-  s.h_over_dx = d.number("resolution.h_over_dx");
   if (is_gas_scene(s.kind)) {
     read_gas(d, c);
   } else {
@@ -114,6 +119,8 @@ RunConfig make_config(const deck::Deck& d) {
     s.pellet_material = d.string("pellet.material");
     read_geometry(d, s);
   }
+  s.h_over_dx = d.has("resolution.h_over_dx") ? d.number("resolution.h_over_dx")
+                                              : default_h_over_dx(s.dimension);
 
   using materials::LowDensityCorrection;
   c.materials.form = d.string("eos.energy_form") == "literal" ? materials::EnergyForm::literal
@@ -134,10 +141,21 @@ RunConfig make_config(const deck::Deck& d) {
   rx.land_on_F0max = d.string("reaction.F0max_crossing") == "land";
   rx.smoothing = d.boolean("reaction.smoothing");
   rx.L0 = d.number("reaction.L0_mm");
+  rx.detonation = d.string("reaction.detonation") == "front" ? DetonationRule::front
+                                                             : DetonationRule::first_burnt;
+  rx.front.P_front = d.number("reaction.front_P_GPa");
+  rx.front.speed_fraction = d.number("reaction.front_speed_fraction");
+  rx.front.window = d.number("reaction.front_window_mm");
+  rx.front.sustain = d.number("reaction.front_sustain_mm");
   rx.stop_at_detonation = d.boolean("reaction.stop_at_detonation");
 
   auto& dis = c.sph.dissipation;
-  dis.variable = d.string("dissipation.mode") == "variable";
+  const std::string mode = d.string("dissipation.mode");
+  dis.mode = mode == "variable"  ? sph::Switch::variable
+             : mode == "static" ? sph::Switch::fixed
+                                : sph::Switch::cullen_dehnen;
+  dis.conduction = d.number("dissipation.conduction");
+  dis.reconstruct = d.string("dissipation.reconstruction") == "van_leer";
   dis.A = dis.A_u = d.number("dissipation.amplitude");
   dis.alpha_min = d.number("dissipation.alpha_min");
   dis.alpha_max = d.number("dissipation.alpha_max");
@@ -145,6 +163,7 @@ RunConfig make_config(const deck::Deck& d) {
   dis.lambda_max = d.number("dissipation.lambda_max");
   dis.decay_C = d.number("dissipation.decay_C");
   dis.epsilon = d.number("dissipation.epsilon");
+  dis.beta_ratio = d.number("dissipation.beta_ratio");
   if (dis.alpha_min > dis.alpha_max)
     throw deck::DeckError(fmt::format("{}: key 'dissipation.alpha_min': expected <= "
                                       "dissipation.alpha_max ({:g}), got {:g}",

@@ -1,6 +1,7 @@
 // The typed configuration of a run, read once from a validated deck (deck units converted to
 // the code's mm, us, g/cm^3, GPa, kJ/g here and nowhere else).
 #pragma once
+#include "src/scene/detonation_front.hpp"
 #include <string>
 #include <vector>
 
@@ -46,8 +47,14 @@ struct MaterialsConfig {
   bool kapton_linear_expansion = true;
 };
 
+// What counts as detonation (src/scene/detonation_front.hpp): the front running at the
+// detonation speed, or the report's first particle to burn completely.
+enum class DetonationRule { front, first_burnt };
+
 struct ReactionConfig {
   bool enabled = false;
+  DetonationRule detonation = DetonationRule::front;
+  FrontCriterion front;
   // The HNS-IV presets apply to HNS-IV; another explosive keeps its source's F0max unless
   // the deck sets reaction.F0max.
   double F0max = 0.08;

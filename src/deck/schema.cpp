@@ -77,7 +77,9 @@ std::vector<KeySpec> make_schema() {
 
   s.push_back(num("resolution.d_over_dx", 40, 1, 1e6,
                   "flyer thickness over the initial particle spacing d/Delta", false));
-  s.push_back(num("resolution.h_over_dx", 1.5, 0.5, 4, "smoothing length over spacing"));
+  s.push_back({"resolution.h_over_dx", Type::number, std::nullopt, false, 0.5, 4, false, {},
+               "smoothing length over spacing (unset: 2 in 1D, 1.5 in 2D and 3D; the report's "
+               "is 1.5)"});
   s.push_back(choice("resolution.smoothing_length", "auto", {"auto", "constant", "density"},
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
@@ -116,17 +118,40 @@ std::vector<KeySpec> make_schema() {
   s.push_back(boolean("reaction.stop_at_detonation", false,
                       "end the run when the pellet detonates (critical-velocity searches need "
                       "no more; the summary's time is then t_det)"));
+  s.push_back(choice("reaction.detonation", "front", {"front", "first_burnt"},
+                     "what counts as detonation: the shock front on the axis running at "
+                     "front_speed_fraction D_CJ over front_sustain_mm (L_run where it began, "
+                     "as a Pop plot measures it), or the report's first particle at F = 1"));
+  s.push_back(num("reaction.front_P_GPa", 1.0, 0, 1e3,
+                  "front rule: the pressure that marks a particle as shocked (GPa)", true));
+  s.push_back(num("reaction.front_speed_fraction", 0.95, 0, 2,
+                  "front rule: the fraction of D_CJ the front must run at", true));
+  s.push_back(num("reaction.front_window_mm", 0.05, 0, 1e3,
+                  "front rule: the depth over which the front's speed is taken (mm)", true));
+  s.push_back(num("reaction.front_sustain_mm", 0.1, 0, 1e3,
+                  "front rule: the depth over which the speed must hold (mm)", true));
   s.push_back(num("reaction.L0_mm", 1.0, 0, 1e3, "reference length L0 of f_d (Eq. 5.1, mm)",
                   true));
-  s.push_back(choice("dissipation.mode", "variable", {"static", "variable"},
-                     "artificial dissipation: static (SAD) or variable switches (VAD)"));
-  s.push_back(num("dissipation.alpha", 0.5, 0, 10, "static mode: alpha = lambda (beta = 2 alpha)"));
+  s.push_back(choice("dissipation.mode", "static", {"static", "variable", "cullen_dehnen"},
+                     "artificial dissipation: static (SAD), the report's variable switches "
+                     "(VAD), or Cullen & Dehnen's (2010) switch (alpha at once to its target "
+                     "where compression sets in, up to alpha_max; lambda = conduction)"));
+  s.push_back(choice("dissipation.reconstruction", "none", {"none", "van_leer"},
+                     "the viscosity's velocity jump: the particles' own, or their "
+                     "reconstructions at the pair's midpoint, van Leer-limited (Rosswog 2020)"));
+  s.push_back(num("dissipation.conduction", 0.0, 0, 10,
+                  "static and cullen_dehnen modes: the artificial conductivity lambda, fixed "
+                  "(the report's SAD: lambda = alpha)"));
+  s.push_back(num("dissipation.alpha", 1.0, 0, 10, "static mode: alpha"));
   s.push_back(num("dissipation.amplitude", 5.0, 0, 1e3, "variable mode: source amplitude A = A_u"));
   s.push_back(num("dissipation.alpha_min", 0.0, 0, 10, "variable mode: alpha_min"));
   s.push_back(num("dissipation.alpha_max", 1.0, 0, 10, "variable mode: alpha_max", true));
   s.push_back(num("dissipation.lambda_min", 0.0, 0, 10, "variable mode: lambda_min"));
   s.push_back(num("dissipation.lambda_max", 2.0, 0, 10, "variable mode: lambda_max", true));
   s.push_back(num("dissipation.decay_C", 0.1, 0, 10, "variable mode: C of Eq. 2.31", true));
+  s.push_back(num("dissipation.beta_ratio", 4.0, 0, 4,
+                  "beta / alpha of the viscosity (Eq. 2.27: 2); beyond 4 the step would need "
+                  "the viscous limit"));
   s.push_back(num("dissipation.epsilon", 0.1, 0, 1, "epsilon of Eqs. 2.28 and 2.36", true));
 
   s.push_back(num("sph.xsph_chi", 0.5, 0, 0.5, "XSPH chi of Eq. 2.23"));
@@ -170,7 +195,7 @@ std::vector<KeySpec> make_schema() {
                  Value{std::vector<double>{0.02, 0.3, 0.5, 0.7, 0.9}}, false, 0, inf, false, {},
                  "gauge depths into the pellet from the impact surface (mm)"};
   s.push_back(gauges);
-  s.push_back(num("gauges.interval_ns", 0.5, 0, 1e6, "gauge sampling interval (ns)", true));
+  s.push_back(num("gauges.interval_ns", 0.05, 0, 1e6, "gauge sampling interval (ns)", true));
   s.push_back(choice("gauges.frame", "material", {"material", "space"},
                      "gauges follow the material (Lagrangian) or stay fixed in space"));
 

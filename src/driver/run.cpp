@@ -61,14 +61,30 @@ std::string gauge_report(const diagnostics::Gauges& g, const std::vector<double>
   return out;
 }
 
+// The shock front's trajectory on the axis (detonation_front.hpp): one row per advance.
+std::string front_csv(const DetonationFront& f) {
+  std::string out = "t_us,depth_mm\n";
+  for (const auto& q : f.trajectory()) out += fmt::format("{},{}\n", q.t, q.X);
+  return out;
+}
+
 std::string reaction_report(const std::optional<Reaction>& r) {
   if (!r) return "";
   const std::string det = r->detonated()
                               ? fmt::format("detonated: L_run = {:.4f} mm at t = {:.4f} us",
                                             r->L_run(), r->t_det())
                               : "no detonation";
-  return fmt::format("  reaction: max F = {:.4f}, {}, f_d = {:.4f}; sub-steps max {}, mean {:.2f}\n",
-                     r->max_F(), det, r->f_d(), r->substeps().max, r->substeps().mean());
+  const auto& fb = r->first_burnt();
+  const std::string other =
+      r->rule() == DetonationRule::front
+          ? (fb.detonated ? fmt::format("first F = 1 at {:.4f} mm", fb.L_run) : "no particle at F = 1")
+          : (r->front().detonated() ? fmt::format("front at detonation speed from {:.4f} mm", r->front().L_run())
+                                    : "front never at detonation speed");
+  return fmt::format("  reaction: max F = {:.4f}, {} ({} rule; {}), f_d = {:.4f}; front at {:.4f} mm, "
+                     "{:.3f} mm/us (D_CJ {:.3f}); sub-steps max {}, mean {:.2f}\n",
+                     r->max_F(), det, r->rule() == DetonationRule::front ? "front" : "first_burnt",
+                     other, r->f_d(), std::max(r->front().front(), 0.0), r->front().speed(),
+                     r->cj().D, r->substeps().max, r->substeps().mean());
 }
 
 io::ReactionFigures reaction_figures(const Reaction& r, const ReactionConfig& cfg) {
@@ -78,6 +94,14 @@ io::ReactionFigures reaction_figures(const Reaction& r, const ReactionConfig& cf
   f.L_run_mm = r.L_run();
   f.t_det_us = r.t_det();
   f.f_d = r.f_d();
+  f.rule = r.rule() == DetonationRule::front ? "front" : "first_burnt";
+  f.front = {r.front().detonated(), r.front().L_run(), r.front().t_det()};
+  f.first_burnt = {r.first_burnt().detonated, r.first_burnt().L_run, r.first_burnt().t_det};
+  f.front_depth_mm = std::max(r.front().front(), 0.0);
+  f.front_speed = r.front().speed();
+  f.D_CJ = r.cj().D;
+  f.P_CJ = r.cj().P;
+  f.e0 = r.rest_energy();
   f.F0max = r.F0max();
   f.substeps_limit = cfg.substeps_max;
   f.substeps_max = r.substeps().max;
@@ -190,7 +214,11 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                    fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
                                f.drift_momentum, f.drift_energy);
   dir.write("gauges.csv", gauges.gauges.csv());
-  if (sim.reaction()) dir.write("gauges_F.csv", gauges.gauges.csv_F());
+  dir.write("gauges_max.csv", gauges.gauges.csv_max());
+  if (sim.reaction()) {
+    dir.write("gauges_F.csv", gauges.gauges.csv_F());
+    dir.write("front.csv", front_csv(sim.reaction()->front()));
+  }
   dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
                       outcome.wall_s, outcome.exit, outcome.report));
   return outcome;

@@ -75,7 +75,7 @@ class Simulation {
     if (reaction.enabled && scene_.reactive_material >= 0) {
       p.F.assign(p.size(), 0.0);
       reaction_.emplace(reaction, scene_.materials[scene_.reactive_material],
-                        scene_.reactive_material);
+                        scene_.reactive_material, rest_energy_of(scene_.reactive_material));
     }
     scene_.materials.derive(p);
     sph::rest_state_of(p, prm_.materials);
@@ -162,12 +162,32 @@ class Simulation {
       scene_.materials.derive(q, unchanged);
     };
   }
+  // The specific energy of a material's particles at t = 0 (the pellet starts at rest in one
+  // state).
+  double rest_energy_of(int material) const {
+    const auto& p = scene_.particles;
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      if (p.material[a] == material) return p.e[a];
+    throw std::invalid_argument("the scene has no particle of its reactive material");
+  }
   void init_dissipation() {
     const auto& d = prm_.dissipation;
     auto& p = scene_.particles;
     for (std::size_t a = 0; a < p.size(); ++a) {
-      p.alpha[a] = d.variable ? d.alpha_min : settings_.static_alpha;
-      p.lambda[a] = d.variable ? d.lambda_min : settings_.static_alpha;
+      switch (d.mode) {
+        case sph::Switch::fixed:
+          p.alpha[a] = settings_.static_alpha;
+          p.lambda[a] = d.conduction;
+          break;
+        case sph::Switch::variable:
+          p.alpha[a] = d.alpha_min;
+          p.lambda[a] = d.lambda_min;
+          break;
+        case sph::Switch::cullen_dehnen:
+          p.alpha[a] = 0.0;
+          p.lambda[a] = d.conduction;
+          break;
+      }
     }
   }
 
