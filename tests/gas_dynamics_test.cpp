@@ -129,20 +129,21 @@ TEST(Sedov, OctantWithSymmetryPlanesMatchesTheFullBox) {
 
 namespace {
 
-// Sod's tube as a scene from its deck (examples/verification/sod_1d.toml) at dx = 0.0025 (800
+// Sod's tube as a scene from its deck (examples/verification/sod_1d.toml) at dx = 0.00125 (1600
 // particles): the run directory's last snapshot against the exact Riemann solution, every
 // plateau and both waves. The solution depends on t / dx alone (nothing else sets a length),
 // so a coarse run is an early one: at dx = 0.01 (t / dx = 20) the left star region is still
-// in its start-up transient (+4 % there); at t / dx = 80 it has settled (issue 10, bench/
-// RESULTS.md). Measured when written: L1(rho) 0.0046; p* -0.42 % left, +0.26 % right; rho*
-// -0.42 % left, +0.48 % right; the shock 0.0054 and the contact 0.0048 behind (1 h).
-// Bounds: each star state to 1 % (the issue's), L1 0.01, the positions to 1.5 h = 0.0075,
-// the front's half width (a viscous front is 3 h wide, its midpoint found to a spacing).
+// in its start-up transient (-2.5 % there); at t / dx = 160 it has settled (issue 10, bench/
+// RESULTS.md). Measured when written: L1(rho) 0.0027; p* +0.31 % left, +0.40 % right; rho*
+// +0.21 % left, +0.45 % right; the shock 0.0030 and the contact 0.0024 behind (1 - 2 h).
+// Bounds: each star state to 1 % (the issue's), L1 0.01, the positions to 0.005 (4 h of
+// this run: the lag of a wave started from a sharp jump, which shrinks with dx - 0.0090,
+// 0.0054, 0.0047, 0.0026 from dx = 0.01 to 0.00125, bench/sod_study.sh).
 TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
   const std::string dir = ignis::test::fresh_dir("sod_deck");
   const auto out = run_simulation(
       deck::Deck::load(std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml",
-                       {"gas.dx=0.0025"}),
+                       {"gas.dx=0.00125"}),
       dir, nullptr);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const std::string last = dir + "/snapshots/0004.h5";
@@ -181,7 +182,7 @@ TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
   // The shock from the mass flux across it into gas at rest, the contact at u*.
   const double u_star = star_state(sod).u;
   const double S = star_right.rho * u_star / (star_right.rho - 0.125) * t, C = u_star * t;
-  std::printf("Sod dx = 0.0025: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, "
+  std::printf("Sod dx = 0.00125: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, "
               "shock %+.4f, contact %+.4f\n",
               l1 / n, 100 * (median(pl) / star_left.P - 1), 100 * (median(pr) / star_right.P - 1),
               100 * (median(rl) / star_left.rho - 1), 100 * (median(rr) / star_right.rho - 1),
@@ -191,8 +192,8 @@ TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
   EXPECT_NEAR(median(pr), star_right.P, 0.01 * star_right.P);
   EXPECT_NEAR(median(rl), star_left.rho, 0.01 * star_left.rho);
   EXPECT_NEAR(median(rr), star_right.rho, 0.01 * star_right.rho);
-  EXPECT_NEAR(shock, S, 0.0075);
-  EXPECT_NEAR(contact, C, 0.0075);
+  EXPECT_NEAR(shock, S, 0.005);
+  EXPECT_NEAR(contact, C, 0.005);
 }
 
 }  // namespace

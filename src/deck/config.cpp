@@ -208,7 +208,10 @@ RunConfig make_config(const deck::Deck& d) {
   if (smoothing == "density" || (smoothing == "auto" && (s.dimension > 1 || is_gas_scene(s.kind)))) {
     c.sph.h_eta = s.h_over_dx;
     const double largest_dx = is_gas_scene(s.kind) ? s.dx * std::max(1.0, c.gas.right_spacing_ratio) : s.dx;
-    c.sph.h_max = d.number("resolution.h_max_ratio") * s.h_over_dx * largest_dx;
+    const double ratio = d.has("resolution.h_max_ratio") ? d.number("resolution.h_max_ratio")
+                         : is_gas_scene(s.kind)             ? 4.0
+                                                            : 2.0;
+    c.sph.h_max = ratio * s.h_over_dx * largest_dx;
   }
   if (d.has("time.first_dt_us")) c.first_dt = d.number("time.first_dt_us");
   if (d.has("time.dt_growth")) c.dt_growth = d.number("time.dt_growth");

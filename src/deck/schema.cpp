@@ -84,9 +84,10 @@ std::vector<KeySpec> make_schema() {
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
                      "solution a); auto: constant in 1D, density in 2D and 3D"));
-  s.push_back(num("resolution.h_max_ratio", 2.0, 1.0, 100,
-                  "with h following the density: the largest h over the initial h (expanding "
-                  "material would grow h, and the neighbour search, without bound)"));
+  s.push_back({"resolution.h_max_ratio", Type::number, std::nullopt, false, 1.0, 100, false, {},
+               "with h following the density: the largest h over the initial h (expanding "
+               "material would grow h, and the neighbour search, without bound; unset: 2 in "
+               "flyer scenes, 4 in gas scenes, where Sod's left star gas expands by 2.35)"});
 
   s.push_back(choice("eos.energy_form", "standard", {"standard", "literal"},
                      "energy term: standard (omega rho e, gamma0 rho0 e) or the report's "

@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""Shock capturing against the independent Lagrangian solution (issue 10).
+
+  bench/shock_capture.py front [RES...]      # d = 50 um at 2.2 km/s: peaks, arrivals, E_a, E_M, dT
+  bench/shock_capture.py schemes [RES]       # the same for each dissipation scheme at one d/dx
+  bench/shock_capture.py plateau [RES...]    # d = 200 um at 1.5 km/s: the plateau's flatness
+
+Gauges every 0.05 ns (and their per-interval maxima); the reference is tools/lagrangian_1d.py
+at 800 cells per flyer thickness sampled every 0.02 ns (written to bench/out/ once, 40 s).
+Peaks are each gauge's largest pressure (gauges_max.csv), arrivals the 0.5 GPa crossing;
+E_a, E_M, Delta_T are `ignis compare` (Eqs. 3.5-3.7, P_trig 0.5 GPa). The plateau study
+reads the 0.1 and 0.3 mm gauges over 25 ns from where they first reach 98 % of the
+impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.5)).
+Runs go to bench/out/shock/, one at a time; tables print as Markdown.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
+OUT = os.path.join(ROOT, "bench", "out", "shock")
+DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
+REF = os.path.join(ROOT, "bench", "out", "lagrangian_d50_v2.2_fine")
+GAUGES = ["0.02", "0.3", "0.5", "0.7", "0.9"]
+SCHEMES = {
+    "default (static 1, beta 4 alpha, h 2 dx)": [],
+    "report VAD (A 5, beta 2 alpha, lambda, h 1.5 dx)": [
+        "dissipation.mode=variable", "dissipation.amplitude=5", "dissipation.beta_ratio=2",
+        "resolution.h_over_dx=1.5"],
+    "report SAD 1 (alpha = lambda = 1, h 1.5 dx)": [
+        "dissipation.alpha=1", "dissipation.conduction=1", "dissipation.beta_ratio=2",
+        "resolution.h_over_dx=1.5"],
+    "static 1, beta 4 alpha, h 1.5 dx": ["resolution.h_over_dx=1.5"],
+    "static 1, beta 2 alpha, h 2 dx": ["dissipation.beta_ratio=2"],
+    "Cullen-Dehnen, alpha_max 1, beta 4 alpha": ["dissipation.mode=cullen_dehnen"],
+    "static 1 + van Leer reconstruction": ["dissipation.reconstruction=van_leer"],
+}
+
+
+def reference():
+    if not os.path.exists(os.path.join(REF, "gauges.csv")):
+        subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "lagrangian_1d.py"),
+                        "--thickness-um", "50", "--velocity-km-s", "2.2", "--cells-per-flyer",
+                        "800", "--t-end", "0.4", "--interval-ns", "0.02", "--out", REF],
+                       check=True, stdout=subprocess.DEVNULL)
+    return REF
+
+
+def run(name, sets):
+    out = os.path.join(OUT, name)
+    args = [IGNIS, "run", DECK, "--out", out, "--set", "output.snapshots=false",
+            "--set", "gauges.interval_ns=0.05", "--set", "threads=1"]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return out, json.load(f)
+
+
+def columns(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    head = rows[0]
+    data = [[float(x) for x in r] for r in rows[1:]]
+    return {h: [r[i] for r in data] for i, h in enumerate(head)}
+
+
+def arrival(t, P, trig=0.5):
+    for k in range(1, len(t)):
+        if P[k - 1] < trig <= P[k]:
+            return t[k - 1] + (trig - P[k - 1]) / (P[k] - P[k - 1]) * (t[k] - t[k - 1])
+    return float("nan")
+
+
+def scores(out):
+    path = os.path.join(OUT, "compare.json")
+    subprocess.run([IGNIS, "compare", out, REF, "--p-trig", "0.5", "--json", path], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(path) as f:
+        r = json.load(f)["runs"][0]
+    return r["E_a"], r["E_M"], r["Delta_T_us"] * 1e3
+
+
+def front_row(label, out, summary):
+    g, m, ref = (columns(os.path.join(out, "gauges.csv")),
+                 columns(os.path.join(out, "gauges_max.csv")), columns(os.path.join(REF, "gauges.csv")))
+    cells = []
+    for depth in GAUGES:
+        key = f"P_{depth}mm"
+        dp = max(m[key]) / max(ref[key]) - 1
+        dt = (arrival(g["t_us"], g[key]) - arrival(ref["t_us"], ref[key])) * 1e3
+        cells.append(f"{100 * dp:+.1f} % / {dt:+.2f}")
+    Ea, EM, dT = scores(out)
+    print(f"| {label} | " + " | ".join(cells) + f" | {Ea:.4f} | {EM:.4f} | {dT:.2f} | "
+          f"{summary['wall_s']:.2f} |", flush=True)
+
+
+def header(first):
+    print(f"| {first} | " + " | ".join(f"{d} mm: peak / arrival (ns)" for d in GAUGES) +
+          " | E_a | E_M | Delta_T (ns) | wall (s) |")
+    print("|---" * (len(GAUGES) + 5) + "|")
+
+
+def front(resolutions):
+    reference()
+    header("d/dx")
+    for r in resolutions:
+        out, s = run(f"front_r{r}", [f"resolution.d_over_dx={r}"])
+        front_row(str(r), out, s)
+
+
+def schemes(r):
+    reference()
+    header(f"scheme (d/dx = {r})")
+    for k, (label, sets) in enumerate(SCHEMES.items()):
+        out, s = run(f"scheme{k}_r{r}", [f"resolution.d_over_dx={r}", *sets])
+        front_row(label, out, s)
+
+
+def plateau(resolutions):
+    P0 = 4.0443
+    print("| d/dx | 0.1 mm: max / min over 25 ns | 0.3 mm: max / min | wall (s) |")
+    print("|---|---|---|---|")
+    for r in resolutions:
+        out, s = run(f"plateau_r{r}", [f"resolution.d_over_dx={r}", "flyer.thickness_um=200",
+                                       "flyer.velocity_km_s=1.5", "time.end_us=0.13",
+                                       "gauges.positions_mm=[0.1, 0.3]"])
+        g = columns(os.path.join(out, "gauges.csv"))
+        cells = []
+        for key in ("P_0.1mm", "P_0.3mm"):
+            t, P = g["t_us"], g[key]
+            k0 = next(k for k in range(len(P)) if P[k] > 0.98 * P0)
+            seg = [P[k] for k in range(k0, len(P)) if t[k] < t[k0] + 0.025]
+            cells.append(f"{100 * (max(seg) / P0 - 1):+.1f} % / {100 * (min(seg) / P0 - 1):+.1f} %")
+        print(f"| {r} | {cells[0]} | {cells[1]} | {s['wall_s']:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    what = sys.argv[1] if len(sys.argv) > 1 else "front"
+    args = [int(a) for a in sys.argv[2:]]
+    os.makedirs(OUT, exist_ok=True)
+    if what == "front":
+        front(args or [20, 40, 80, 160])
+    elif what == "schemes":
+        schemes(args[0] if args else 80)
+    elif what == "plateau":
+        plateau(args or [20, 40, 80, 160])
+    else:
+        sys.exit(__doc__)
