@@ -2,15 +2,17 @@
 """The inert 1D studies of the report's section 3, run with ignis and scored with
 `ignis compare` against the references of bench/reference_runs.sh.
 
-  bench/inert_studies.py convergence [REF]   # d = 50 um, 2.2 km/s, d/dx = 10 ... 320 (VAD, A = 5)
-  bench/inert_studies.py dissipation [REF]   # SAD01..SAD10, VAD01..VAD10, d/dx = 160, d = 25, 50 um
+  bench/inert_studies.py convergence [REF]   # d = 50 um, 2.2 km/s, d/dx = 10 ... 320 (the default)
+  bench/inert_studies.py dissipation [REF]   # the report's SAD01..SAD10, VAD01..VAD10 (beta = 2
+                                             # alpha, h = 1.5 dx) and the default; d/dx = 160
   bench/inert_studies.py stability           # 12.5 um at 3.3 km/s and 200 um at 1.5 km/s, d/dx = 40
 
 REUSE=1 scores runs already in bench/out again instead of rerunning them (the wall times
 are then those of the earlier runs).
 
 REF is `lagrangian` (default: the independent finite-difference solution of
-tools/lagrangian_1d.py, converged at 800 cells per flyer thickness) or `sph` (the report's
+tools/lagrangian_1d.py, converged at 800 cells per flyer thickness, sampled every 0.02 ns:
+bench/out/lagrangian_d50_v2.2_fine and _d25_v2.7_fine, see bench/RESULTS.md) or `sph` (the report's
 choice: SPH with SAD 0.1 at d/dx = 1280 (d = 50) or 640 (d = 25), filtered after the shock
 over 2 ns; bench/reference_runs.sh).
 
@@ -29,7 +31,7 @@ IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
 OUT = os.path.join(ROOT, "bench", "out")
 DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
 REFERENCES = {
-    "lagrangian": ({50: ("lagrangian_d50_v2.2", 2.2), 25: ("lagrangian_d25_v2.7", 2.7)}, 0),
+    "lagrangian": ({50: ("lagrangian_d50_v2.2_fine", 2.2), 25: ("lagrangian_d25_v2.7_fine", 2.7)}, 0),
     "sph": ({50: ("ref_d50_r1280_sad01", 2.2), 25: ("ref_d25_r640_sad01", 2.7)}, 2),
 }
 REF_KIND = "lagrangian"
@@ -70,7 +72,7 @@ def convergence():
         d, s = run(f"convergence/d50_r{r}", ["flyer.thickness_um=50", "flyer.velocity_km_s=2.2",
                                              f"resolution.d_over_dx={r}"])
         dirs.append(d)
-        rows.append({"name": "VAD05 d=50", "d_over_dx": r, "particles": s["particles"]["initial"],
+        rows.append({"name": "default d=50", "d_over_dx": r, "particles": s["particles"]["initial"],
                      "steps": s["steps"], "wall_s": s["wall_s"],
                      "rate": s["particle_steps_per_s"]})
     for row, e in zip(rows, compare(dirs, refs()[50][0])):
@@ -92,18 +94,26 @@ def convergence():
               f"{r['Delta_T'] * 1e3:.3f} | {r['e_S']:.3f} |")
 
 
-SETTINGS = [("SAD01", ["dissipation.mode=static", "dissipation.alpha=0.1"]),
-            ("SAD02", ["dissipation.mode=static", "dissipation.alpha=0.2"]),
-            ("SAD05", ["dissipation.mode=static", "dissipation.alpha=0.5"]),
-            ("SAD10", ["dissipation.mode=static", "dissipation.alpha=1.0"]),
-            ("VAD01", ["dissipation.mode=variable", "dissipation.amplitude=1"]),
-            ("VAD03", ["dissipation.mode=variable", "dissipation.amplitude=3"]),
-            ("VAD05", ["dissipation.mode=variable", "dissipation.amplitude=5"]),
-            ("VAD10", ["dissipation.mode=variable", "dissipation.amplitude=10"])]
+# The report's settings: beta = 2 alpha, h = 1.5 dx, SAD with lambda = alpha.
+REPORT = ["dissipation.beta_ratio=2", "resolution.h_over_dx=1.5"]
+
+
+def sad(alpha):
+    return ["dissipation.mode=static", f"dissipation.alpha={alpha}",
+            f"dissipation.conduction={alpha}", *REPORT]
+
+
+def vad(A):
+    return ["dissipation.mode=variable", f"dissipation.amplitude={A}", *REPORT]
+
+
+SETTINGS = [("SAD01", sad(0.1)), ("SAD02", sad(0.2)), ("SAD05", sad(0.5)), ("SAD10", sad(1.0)),
+            ("VAD01", vad(1)), ("VAD03", vad(3)), ("VAD05", vad(5)), ("VAD10", vad(10)),
+            ("default", [])]
 
 
 def dissipation(resolution=160):
-    print(f"d/dx = {resolution}; e_S normalised over the 8 settings of each thickness; "
+    print(f"d/dx = {resolution}; e_S normalised over the 9 settings of each thickness; "
           f"reference: {REF_KIND}")
     print("| setting | d (um) | E_a | E_M | Delta_T (ns) | e_S | wall (s) |")
     print("|---|---|---|---|---|---|---|")

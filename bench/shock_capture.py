@@ -4,6 +4,7 @@
   bench/shock_capture.py front [RES...]      # d = 50 um at 2.2 km/s: peaks, arrivals, E_a, E_M, dT
   bench/shock_capture.py schemes [RES]       # the same for each dissipation scheme at one d/dx
   bench/shock_capture.py plateau [RES...]    # d = 200 um at 1.5 km/s: the plateau's flatness
+  bench/shock_capture.py detonation          # a steady detonation's speed against D_CJ
 
 Gauges every 0.05 ns (and their per-interval maxima); the reference is tools/lagrangian_1d.py
 at 800 cells per flyer thickness sampled every 0.02 ns (written to bench/out/ once, 40 s).
@@ -11,7 +12,10 @@ Peaks are each gauge's largest pressure (gauges_max.csv), arrivals the 0.5 GPa c
 E_a, E_M, Delta_T are `ignis compare` (Eqs. 3.5-3.7, P_trig 0.5 GPa). The plateau study
 reads the 0.1 and 0.3 mm gauges over 25 ns from where they first reach 98 % of the
 impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.5)).
-Runs go to bench/out/shock/, one at a time; tables print as Markdown.
+The detonation study runs d = 50 um at 3.0 km/s into a 6.5 mm pellet (the reactive deck) at
+spacings 5 and 2.5 um with h = 2 and 1.5 dx and fits the front's trajectory (front.csv) over
+3-5.8 mm, well past the overdriven start. Runs go to bench/out/shock/, one at a time; tables
+print as Markdown.
 """
 import csv
 import json
@@ -138,6 +142,31 @@ def plateau(resolutions):
         print(f"| {r} | {cells[0]} | {cells[1]} | {s['wall_s']:.2f} |", flush=True)
 
 
+def detonation():
+    deck = os.path.join(ROOT, "examples", "1d", "flyer_reactive.toml")
+    print("| spacing (um) | h / dx | D (mm/us) | D_CJ (mm/us) | D / D_CJ - 1 | wall (s) |")
+    print("|---|---|---|---|---|---|")
+    for r, spacing in ((10, 5), (20, 2.5)):
+        for eta in (2.0, 1.5):
+            out = os.path.join(OUT, f"det_r{r}_h{eta}")
+            args = [IGNIS, "run", deck, "--out", out, "--set", "output.snapshots=false",
+                    "--set", "flyer.velocity_km_s=3.0", "--set", f"resolution.d_over_dx={r}",
+                    "--set", "pellet.length_mm=6.5", "--set", "time.end_us=1.0",
+                    "--set", "gauges.positions_mm=[0.5]", "--set", f"resolution.h_over_dx={eta}",
+                    "--set", "threads=1"]
+            subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            f = columns(os.path.join(out, "front.csv"))
+            pts = [(t, x) for t, x in zip(f["t_us"], f["depth_mm"]) if 3.0 <= x <= 5.8]
+            mt = sum(p[0] for p in pts) / len(pts)
+            mx = sum(p[1] for p in pts) / len(pts)
+            D = sum((p[0] - mt) * (p[1] - mx) for p in pts) / sum((p[0] - mt) ** 2 for p in pts)
+            with open(os.path.join(out, "summary.json")) as fh:
+                s = json.load(fh)
+            D_CJ = s["reaction"]["D_CJ_mm_us"]
+            print(f"| {spacing} | {eta} | {D:.4f} | {D_CJ:.4f} | {100 * (D / D_CJ - 1):+.2f} % | "
+                  f"{s['wall_s']:.1f} |", flush=True)
+
+
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "front"
     args = [int(a) for a in sys.argv[2:]]
@@ -148,5 +177,7 @@ if __name__ == "__main__":
         schemes(args[0] if args else 80)
     elif what == "plateau":
         plateau(args or [20, 40, 80, 160])
+    elif what == "detonation":
+        detonation()
     else:
         sys.exit(__doc__)
