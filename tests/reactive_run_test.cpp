@@ -355,3 +355,18 @@ TEST(DetonationFront, AFrontThatStallsOrRunsSlowNeverDetonates) {
   EXPECT_FALSE(f3.detonated());
   EXPECT_TRUE(f3.trajectory().empty());
 }
+
+TEST(DetonationFront, ASpacingThatDoesNotDivideTheWindowStillGivesTheSpeed) {
+  // 7.5 um particles (a coarse 2D run) against a 0.05 mm window: the speed is taken from the
+  // last point at least a window behind, so it is there and right.
+  const double D = 7.0, dx = 0.0075;
+  FrontColumn col(dx, 2.0);
+  ignis::DetonationFront front({1.0, 0.95, 0.05, 0.1}, D, 1);
+  for (double t = 0; t < 0.2; t += 2e-5) {
+    col.shock_to(D * t);
+    front.observe(col.p, t);
+  }
+  EXPECT_NEAR(front.speed(), D, 0.02 * D);
+  ASSERT_TRUE(front.detonated());
+  EXPECT_LT(front.L_run(), 0.05);
+}

@@ -6,7 +6,7 @@
 // within two smoothing lengths of the axis count, so a wave running round the edge of a
 // narrow pellet is not the axis's front. The material ahead is at rest, so the front's speed
 // in x0 is its speed in the laboratory, the one D_CJ is measured in. The speed at a point of
-// the trajectory is its mean over the last `window` of depth; the pellet detonates when that
+// the trajectory is its mean since the last point at least `window` of depth behind it; the pellet detonates when that
 // speed stays at or above `speed_fraction` D_CJ over `sustain` of depth. L_run is the depth
 // where the sustained stretch began (the window's centre there), t_det the time the front
 // passed it.
@@ -65,10 +65,16 @@ class DetonationFront {
     front_ = X;
     trajectory_.push_back({t, X});
     if (detonated_) return;
-    // The earliest point within the window behind the front.
-    const auto first = std::lower_bound(trajectory_.begin(), trajectory_.end(), X - c_.window,
-                                        [](const Point& q, double x) { return q.X < x; });
-    if (first == trajectory_.end() || X - first->X < 0.999 * c_.window || t <= first->t) {
+    // The latest point at least a window behind the front (the front advances by a
+    // particle spacing at a time, which need not divide the window).
+    auto first = std::upper_bound(trajectory_.begin(), trajectory_.end(), X - c_.window,
+                                  [](double x, const Point& q) { return x < q.X; });
+    if (first == trajectory_.begin()) {  // the window is not covered yet
+      speed_ = 0;
+      return;
+    }
+    --first;
+    if (t <= first->t) {
       speed_ = 0;
       return;
     }
