@@ -16,6 +16,9 @@ enum class Switch {
                   // (Cullen & Dehnen 2010, as Phantom uses it); lambda stays at `conduction`
 };
 
+// The members' defaults are the report's (section 2.3.1: VAD, beta = 2 alpha), for code that
+// builds its parameters itself (the Sedov benchmark beside SPH-EXA, unit tests); a deck's
+// defaults are ignis's own (src/deck/schema.cpp: static alpha = 1, beta = 4 alpha, issue 10).
 struct DissipationParams {
   Switch mode = Switch::variable;
   bool variable() const { return mode == Switch::variable; }
