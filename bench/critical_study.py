@@ -2,7 +2,7 @@
 """Critical flyer velocities of Table 5.1 at several resolutions, both criteria (issue 10).
 
   bench/critical_study.py [--res 20,40,80,160] [--thickness 12.5,25,50,100,200]
-                          [--max-cost C] [--set key=value ...] [--tag NAME]
+                          [--max-cost C] [--set key=value ...] [--tag NAME] [--hi-add A]
 
 For every thickness d and resolution d/dx: `ignis sweep --critical` on
 examples/1d/flyer_reactive.toml (pellet 3 mm, 0.8 us, the report's F0max presets), with
@@ -51,6 +51,8 @@ def main():
     ap.add_argument("--max-cost", type=float, default=1e9)
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--tag", default="default")
+    ap.add_argument("--hi-add", type=float, default=0.0,
+                    help="km/s added to the upper ends of the brackets (v + 0.8, v + 1.2)")
     a = ap.parse_args()
     res = [int(x) for x in a.res.split(",")]
     ds = [float(x) if "." in x else int(x) for x in a.thickness.split(",")]
@@ -66,9 +68,9 @@ def main():
                 continue
             tag = f"d{d}_r{r}"
             det = search(os.path.join(base, tag + "_detonates"), d, r, "detonates", a.set,
-                         round(0.6 * v, 2), round(v + 0.8, 2))
+                         round(0.6 * v, 2), round(v + 0.8 + a.hi_add, 2))
             wl0 = search(os.path.join(base, tag + "_within_L0"), d, r, "within_L0", a.set,
-                         round(0.6 * v, 2), round(v + 1.2, 2))
+                         round(0.6 * v, 2), round(v + 1.2 + a.hi_add, 2))
             rows.append({"d_um": d, "d_over_dx": r, "detonates": det, "within_L0": wl0})
             mono = "yes" if det["monotonic"] and wl0["monotonic"] else "NO"
             print(f"| {d} | {r} | {det['critical']:.3f} | {wl0['critical']:.3f} | {v} | "

@@ -109,9 +109,13 @@ inline double density_rate(double volume_b, double vdotr, double F) {
   return volume_b * (vdotr * F);
 }
 
-// The pair's signal speed (Eq. 2.32): c_ab - 2 v_ab . r_ab / r.
-inline double signal_speed(double c_ab, double vdotr, double inv_dist) {
-  return c_ab - 2.0 * vdotr * inv_dist;
+// The pair's signal speed (Eq. 2.32): c_ab - 2 v_ab . r_ab / r, with the 2 (the report's
+// beta at alpha = 1) raised to the pair's beta where that is larger: the quadratic viscosity
+// beta rho mu^2 stiffens an approach as beta |v_ab . r_ab / r| does, and at beta = 4 the
+// report's 2 let a 25 um flyer at 4.5 km/s (d/dx = 20, h = 2 dx) blow up at impact (c^2 < 0
+// in its 12th step; fine at half the CFL number).
+inline double signal_speed(double c_ab, double vdotr, double inv_dist, double beta_ab = 2.0) {
+  return c_ab - std::max(2.0, beta_ab) * vdotr * inv_dist;
 }
 
 // The pair's artificial conduction into a (Eqs. 2.33-2.34, one material), with m_b / rho_ab

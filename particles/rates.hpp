@@ -179,8 +179,8 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
         vdotr_visc = pair::reconstructed_approach<D>(
             vab, rab, r.grad_v[a], r.grad_v[b],
             dist / (0.5 * (r.local_spacing[a] + r.local_spacing[b])));
-      const double Pi = viscosity(0.5 * (p.alpha[a] + p.alpha[b]), beta_ratio, c_ab, inv_rho_ab,
-                                  h_ab, vdotr_visc, r2, eps);
+      const double alpha_ab = 0.5 * (p.alpha[a] + p.alpha[b]);
+      const double Pi = viscosity(alpha_ab, beta_ratio, c_ab, inv_rho_ab, h_ab, vdotr_visc, r2, eps);
       Vec<D> g = pair::pressure_force<D>(r.P_over_rho2[a], r.P_over_rho2[b], Pi, F, rab, coupled);
       if constexpr (T.strength)
         if (coupled && (str || strength_of(prm, p.material[b])))
@@ -199,7 +199,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       dv += p.m[b] * g;
       work += pair::work_rate<D>(p.m[b], vab, g);
       dlnrho += pair::density_rate(r.volume[b], vdotr, F);
-      v_sig = std::max(v_sig, pair::signal_speed(c_ab, vdotr, inv_dist));
+      v_sig = std::max(v_sig, pair::signal_speed(c_ab, vdotr, inv_dist, beta_ratio * alpha_ab));
 
       if (!same) continue;
       const double de_ab = r.e_thermal[a] - r.e_thermal[b];

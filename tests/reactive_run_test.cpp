@@ -148,7 +148,7 @@ TEST(Reaction, FailureToDetonateGivesNegativeIndicator) {
 
 TEST(Reaction, CoarseRunDetonatesAboveAndFailsBelowABracket) {
   // d = 50 um at d/dx = 10: its critical velocity (criterion f_d > 0, the front rule) is
-  // 2.55 km/s (measured by bisection to 0.0125 km/s: ignis sweep
+  // 2.26 km/s (measured by bisection to 0.0125 km/s: ignis sweep
   // examples/1d/flyer_reactive.toml --critical flyer.velocity_km_s=1.5:3.2 --tol 0.0125
   // --set resolution.d_over_dx=10). The report's Table 5.1 has 2.2: at 5 h per flyer
   // thickness the smeared front loses the pulse's peak. Both ends are 0.25 km/s from it.
@@ -160,8 +160,8 @@ TEST(Reaction, CoarseRunDetonatesAboveAndFailsBelowABracket) {
     EXPECT_EQ(out.exit_code, 0) << out.exit;
     return summary_of(dir).at("f_d").number() > 0;
   };
-  EXPECT_FALSE(detonates(2.3));
-  EXPECT_TRUE(detonates(2.8));
+  EXPECT_FALSE(detonates(2.0));
+  EXPECT_TRUE(detonates(2.5));
 }
 
 TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {

@@ -104,10 +104,14 @@ TEST(Run, ImaginarySoundSpeedStopsLoudlyAndKeepsTheLastSnapshot) {
 }
 
 TEST(Run, TimeStepCollapseStopsTheRun) {
-  // Behind the shock the sound speed rises, so the step falls below 0.99 of the first.
+  // Behind the shock the sound speed rises, so the step falls below 0.99 of the first. (With
+  // the static alpha = 1, beta = 4 alpha of the default the impact's approach speed sets the
+  // first step, the smallest: the report's VAD keeps the premise.)
   const std::string dir = test::fresh_dir("collapse");
   const auto out = test::run_deck(test::kInertDeck,
-                                     {"resolution.d_over_dx=10", "time.min_dt_ratio=0.99"}, dir);
+                                     {"resolution.d_over_dx=10", "time.min_dt_ratio=0.99",
+                                      "dissipation.mode=variable", "dissipation.beta_ratio=2"},
+                                     dir);
   EXPECT_NE(out.exit_code, 0);
   EXPECT_NE(out.exit.find("time step collapse"), std::string::npos) << out.exit;
   EXPECT_TRUE(fs::exists(dir + "/snapshots/0001.h5"));
@@ -116,7 +120,8 @@ TEST(Run, TimeStepCollapseStopsTheRun) {
 TEST(Run, InterfaceOpensUnderTensionUnlessBonded) {
   // Kapton's shock impedance (1.414 x 4.33) is below HNS-IV's (1.6 x 4.06): the flyer
   // rebounds. A contact that carries no tension lets it go: the gap grows past the kernel's
-  // reach 2h = 3 dx and the flyer's momentum is then constant. Bonded, the pellet holds it.
+  // reach 2h (3 dx, 4 dx at the 1D default) and the flyer's momentum is then constant. Bonded,
+  // the pellet holds it.
   const double dx = 0.05 / 20;
   auto contact_at = [&](const std::string& mode, const char* snap) {
     const std::string dir = test::fresh_dir("contact_" + mode);
@@ -136,8 +141,10 @@ TEST(Run, InterfaceOpensUnderTensionUnlessBonded) {
   // Free flight: only the flyer's own ringing, whose net force is zero, acts on it.
   EXPECT_NEAR(free_end.flyer_momentum, free_mid.flyer_momentum,
               1e-6 * std::abs(free_mid.flyer_momentum));
+  // Bonded, the two stay a stretched lattice spacing apart (1.66 dx measured with h = 2 dx;
+  // 1.5 dx was the bound at h = 1.5 dx), far below the free contact's 3 dx.
   const Contact bonded = contact_at("bonded", "0006.h5");
-  EXPECT_LT(bonded.pellet_front - bonded.flyer_front, 1.5 * dx);
+  EXPECT_LT(bonded.pellet_front - bonded.flyer_front, 2.0 * dx);
 }
 
 TEST(Run, GaugeFramesAgreeOnArrivalAheadOfAnyMotion) {
