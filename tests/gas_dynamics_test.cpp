@@ -134,8 +134,8 @@ namespace {
 // plateau and both waves. The solution depends on t / dx alone (nothing else sets a length),
 // so a coarse run is an early one: at dx = 0.01 (t / dx = 20) the left star region is still
 // in its start-up transient (-2.5 % there); at t / dx = 160 it has settled (issue 10, bench/
-// RESULTS.md). Measured when written: L1(rho) 0.0027; p* +0.31 % left, +0.40 % right; rho*
-// +0.21 % left, +0.45 % right; the shock 0.0030 and the contact 0.0024 behind (1 - 2 h).
+// RESULTS.md). Measured when written: L1(rho) 0.0026; p* +0.34 % left, +0.39 % right; rho*
+// +0.22 % left, +0.44 % right; the shock 0.0030 and the contact 0.0024 behind (1 - 2 h).
 // Bounds: each star state to 1 % (the issue's), L1 0.01, the positions to 0.005 (4 h of
 // this run: the lag of a wave started from a sharp jump, which shrinks with dx - 0.0090,
 // 0.0054, 0.0047, 0.0026 from dx = 0.01 to 0.00125, bench/sod_study.sh).

@@ -18,7 +18,7 @@ namespace {
 // (40 ns long) still holds the impact pressure: arrival times of the 1 GPa level, each
 // within about h / Us (1 ns) of the front's centre, so the speed over 0.1 mm (25 ns) is good
 // to 4 %; 3 % is asserted (when written: 0.24 %, 5.870 against 5.884 mm/us at d/dx = 20
-// with the report's VAD; +0.4 % at d/dx = 40 with the static alpha = 1 of issue 10, whose
+// with the report's VAD; -0.04 % at d/dx = 40 with the static alpha = 1 of issue 10, whose
 // wider front at the deck's d/dx = 20 is still forming at 0.1 mm, 20 h from the impact).
 TEST(MaterialTable, SecondExplosiveFromADeckShocksAtItsHugoniotSpeed) {
   const std::string dir = test::fresh_dir("pbx9404");

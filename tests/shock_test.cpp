@@ -48,7 +48,7 @@ TEST_F(InertImpact, PlateauPressureMatchesImpedanceMatch) {
   // The plateau at the 0.02 mm gauge lasts from the shock's arrival (~5 ns) until the
   // release from the flyer's free rear surface arrives (~20 ns). Averaged from 4 ns after
   // arrival (past the shock's rise, ~3h/Us) to 18 ns. The 2 % bound is the issue's; at
-  // d/dx = 80 the mean is +0.95 % (the front's overshoot, +0.7 % at its peak, inside it).
+  // d/dx = 80 the mean is +0.17 %.
   const auto& t = table_.t;
   const auto& P = table_.P[0];
   const double arrival = diagnostics::arrival_time(t, P, 0.5 * match.target.P);
@@ -67,7 +67,7 @@ TEST_F(InertImpact, ShockSpeedMatchesTheHugoniot) {
   // depths 0.04 and 0.12 mm is their distance over Us, the speed relative to the material
   // ahead. Arrival is timed at half the plateau pressure, the same point on a steady
   // profile at both gauges; the release from the flyer's rear catches the front only
-  // beyond 0.15 mm (measured), so the front is steady in between. Measured: 4.0582 against
+  // beyond 0.15 mm (measured), so the front is steady in between. Measured: 4.0556 against
   // 4.0576 mm/us. From 0.02 mm it is 0.8 % slower: the front is still forming there, 32 h
   // from the impact, and a coarser run forms it later still (d/dx = 40: 4.5 %). 1 % is
   // asserted: the front's steady width, about 2 ns here, changing by 10 % between the
