@@ -209,8 +209,8 @@ RunConfig make_config(const deck::Deck& d) {
     c.sph.h_eta = s.h_over_dx;
     const double largest_dx = is_gas_scene(s.kind) ? s.dx * std::max(1.0, c.gas.right_spacing_ratio) : s.dx;
     const double ratio = d.has("resolution.h_max_ratio") ? d.number("resolution.h_max_ratio")
-                         : is_gas_scene(s.kind)             ? 4.0
-                                                            : 2.0;
+                         : is_gas_scene(s.kind) && s.dimension == 1 ? 4.0
+                                                                    : 2.0;
     c.sph.h_max = ratio * s.h_over_dx * largest_dx;
   }
   if (d.has("time.first_dt_us")) c.first_dt = d.number("time.first_dt_us");

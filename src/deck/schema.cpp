@@ -86,8 +86,9 @@ std::vector<KeySpec> make_schema() {
                      "solution a); auto: constant in 1D, density in 2D and 3D"));
   s.push_back({"resolution.h_max_ratio", Type::number, std::nullopt, false, 1.0, 100, false, {},
                "with h following the density: the largest h over the initial h (expanding "
-               "material would grow h, and the neighbour search, without bound; unset: 2 in "
-               "flyer scenes, 4 in gas scenes, where Sod's left star gas expands by 2.35)"});
+               "material would grow h, and the neighbour search, without bound; unset: 4 in 1D "
+               "gas scenes, where Sod's left star gas expands by 2.35, else 2: a 2D or 3D slab's "
+               "free ends would outgrow its periodic width)"});
 
   s.push_back(choice("eos.energy_form", "standard", {"standard", "literal"},
                      "energy term: standard (omega rho e, gamma0 rho0 e) or the report's "
