@@ -93,15 +93,15 @@ PairTerms pair_terms_of(const ParticleSet<D>& p, const SphParams& prm) {
 }
 
 // dv_k/dx_l of every particle (ghosts from their origin's, through the image) and its local
-// spacing (m / rho)^(1/D), for the viscosity's reconstruction and the Cullen-Dehnen switch:
+// spacing (m / rho)^(1/D) when `spacing` (only the reconstruction needs it), for the
+// viscosity's reconstruction and the Cullen-Dehnen switch:
 // the SPH gradient -sum_b V_b F v_ab r_ab^T over all neighbours (the flow's, across
 // materials too). A particle marked in `skip` is at rest among particles at rest: zero.
 template <int D>
 void velocity_gradients(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
-                        const std::uint8_t* skip) {
+                        const std::uint8_t* skip, bool spacing) {
   const std::size_t n = p.n_real;
   r.grad_v.resize(p.size());
-  r.local_spacing.resize(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
     Tensor<D> grad = Tensor<D>::Zero();
@@ -117,6 +117,8 @@ void velocity_gradients(const ParticleSet<D>& p, const NeighbourList& nl, Rates<
   }
   for (std::size_t k = 0; k < p.n_ghost(); ++k)
     r.grad_v[n + k] = imaged<D>(r.grad_v[p.origin[k]], GhostRule::tensor, p.image[k]);
+  if (!spacing) return;
+  r.local_spacing.resize(p.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < p.size(); ++a) {
     const double volume = p.m[a] / p.rho[a];
@@ -262,7 +264,7 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
                    Rates<D>& r, const std::uint8_t* skip = nullptr, bool gradients_ready = false) {
   r.resize(p.n_real, p.size(), nl.entries(), p.has_strength());
   particle_factors(p, prm, r);
-  if (prm.dissipation.reconstruct && !gradients_ready) velocity_gradients(p, nl, r, skip);
+  if (prm.dissipation.reconstruct && !gradients_ready) velocity_gradients(p, nl, r, skip, true);
   with_pair_terms(pair_terms_of(p, prm),
                   [&]<PairTerms T>() { pair_loop<D, T>(p, nl, prm, r, skip); });
 }

@@ -85,7 +85,7 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   build_neighbours(p, w.search, w.neighbours, w.rest.mask());
   const bool gradients = prm.dissipation.reconstruct || prm.dissipation.mode == Switch::cullen_dehnen;
   if (gradients) {
-    velocity_gradients(p, w.neighbours, w.rates, w.rest.mask());
+    velocity_gradients(p, w.neighbours, w.rates, w.rest.mask(), prm.dissipation.reconstruct);
     if (prm.dissipation.mode == Switch::cullen_dehnen && w.since_last_evaluation > 0.0)
       update_cullen_dehnen(p, w.rates, prm.dissipation, w.since_last_evaluation);
   }
