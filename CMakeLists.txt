@@ -65,6 +65,9 @@ add_library(ignis_core STATIC
   src/scene/material_table.cpp
   src/driver/run.cpp
   src/driver/progress.cpp
+  src/driver/interrupt.cpp
+  src/driver/estimate.cpp
+  src/driver/checkpoint.cpp
   src/driver/sweep.cpp
   src/io/json.cpp
   src/io/run_directory.cpp

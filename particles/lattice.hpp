@@ -15,6 +15,15 @@ struct Lattice {
   double cell_volume = 0;  // the volume (area, length) each site stands for
 };
 
+// The number of sites lattice(lo, hi, dx) places, without placing them (as a double: a
+// deck's resolution may ask for more than any integer type holds).
+template <int D>
+double lattice_count(const Vec<D>& lo, const Vec<D>& hi, double dx) {
+  double total = 1;
+  for (int k = 0; k < D; ++k) total *= std::max(1.0, std::round((hi[k] - lo[k]) / dx));
+  return total;
+}
+
 template <int D>
 Lattice<D> lattice(const Vec<D>& lo, const Vec<D>& hi, double dx) {
   Eigen::Array<long, D, 1> n;

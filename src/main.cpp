@@ -11,9 +11,12 @@
 #include "src/deck/deck.hpp"
 #include "src/deck/schema.hpp"
 #include "src/diagnostics/compare.hpp"
+#include "src/driver/estimate.hpp"
+#include "src/driver/interrupt.hpp"
 #include "src/driver/run.hpp"
 #include "src/driver/sweep.hpp"
 #include "src/io/json.hpp"
+#include "src/io/run_directory.hpp"
 
 namespace {
 
@@ -117,7 +120,17 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run one simulation");
   run->add_option("deck", deck_path, "the TOML deck")->required();
   run->add_option("--set", sets, "override a deck key: key=value (repeatable)");
-  run->add_option("--out", out_dir, "run directory (default runs/<deck name>)");
+  auto* out_opt = run->add_option("--out", out_dir, "run directory (default runs/<deck name>)");
+  ignis::RunOptions run_options;
+  std::string restart_dir;
+  auto* overwrite_opt = run->add_flag("--overwrite", run_options.overwrite,
+                                      "clear a run directory that holds another run first");
+  run->add_option("--restart", restart_dir,
+                  "continue the run of this directory from its checkpoint (same deck)")
+      ->excludes(out_opt)
+      ->excludes(overwrite_opt);
+  run->add_flag("--force", run_options.force,
+                "run even where the estimate exceeds the free memory or disk");
 
   auto* info = app.add_subcommand("info", "validate a deck; print particles, h, dt, steps, memory");
   info->add_option("deck", deck_path, "the TOML deck")->required();
@@ -168,8 +181,12 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       const auto deck = ignis::deck::Deck::load(deck_path, sets);
-      const std::string dir = out_dir.empty() ? default_out_dir(deck_path) : out_dir;
-      const auto outcome = ignis::run_simulation(deck, dir, stderr);
+      run_options.restart = !restart_dir.empty();
+      const std::string dir = run_options.restart ? restart_dir
+                              : out_dir.empty()   ? default_out_dir(deck_path)
+                                                  : out_dir;
+      ignis::install_stop_handlers();
+      const auto outcome = ignis::run_simulation(deck, dir, stderr, run_options);
       fmt::print("{}: {} steps in {:.2f} s, exit: {}\n{}", dir, outcome.steps, outcome.wall_s,
                  outcome.exit, outcome.report);
       return outcome.exit_code;
@@ -208,6 +225,15 @@ int main(int argc, char** argv) {
   } catch (const ignis::deck::DeckError& e) {
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 64;
+  } catch (const ignis::io::DirectoryRefusal& e) {
+    fmt::print(stderr, "ignis: {}\n", e.what());
+    return 64;
+  } catch (const ignis::io::OutputError& e) {
+    fmt::print(stderr, "ignis: {}\n", e.what());
+    return 2;
+  } catch (const ignis::ResourceRefusal& e) {
+    fmt::print(stderr, "ignis: refused: {}\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 1;

@@ -198,6 +198,6 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
   EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][0], 1.0);  // t = 0
   EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][1], 9.0);  // (0, 1]: the spike
   EXPECT_DOUBLE_EQ(g.pressure_maxima()[0][2], 3.0);  // (1, 2]: its end sample
-  const std::string csv = g.csv_max();
+  const std::string csv = g.csv(diagnostics::Gauges::Table::pressure_max);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_us,P_0mm");
 }

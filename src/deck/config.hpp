@@ -91,6 +91,7 @@ struct RunConfig {
   bool snapshots = true;
   double snapshot_interval = 0;      // us
   double progress_interval_s = 10;
+  double checkpoint_interval_s = 600;  // wall seconds; 0: only when a signal stops the run
   int threads = 1;
 };
 

@@ -206,6 +206,9 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("output.progress_interval_s", 10, 0, 1e6,
                   "seconds between progress lines when output is not a terminal", true));
   s.push_back(boolean("output.snapshots", true, "write HDF5 snapshots with an XDMF series"));
+  s.push_back(num("output.checkpoint_interval_s", 600, 0, 1e7,
+                  "wall seconds between checkpoints (checkpoint.bin, for ignis run --restart); a "
+                  "signal also writes one; 0: only then"));
   return s;
 }
 

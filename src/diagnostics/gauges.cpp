@@ -83,28 +83,27 @@ void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
   t_prev_ = t;
 }
 
-namespace {
-std::string table(const std::vector<double>& t, const std::vector<double>& depth,
-                  const std::vector<std::vector<double>>& cols, char quantity) {
-  std::string out = "t_us";
-  for (double d : depth) out += fmt::format(",{}_{:g}mm", quantity, d);
-  out += "\n";
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    // The shortest form that reads back as the same double: no digit of a sample is lost.
-    out += fmt::format("{}", t[k]);
-    for (const auto& col : cols) out += fmt::format(",{}", col[k]);
-    out += "\n";
-  }
-  return out;
-}
-}  // namespace
 
 template void Gauges::sample<1>(const sph::ParticleSet<1>&, double);
 template void Gauges::sample<2>(const sph::ParticleSet<2>&, double);
 template void Gauges::sample<3>(const sph::ParticleSet<3>&, double);
 
-std::string Gauges::csv() const { return table(t_, depth_, P_, 'P'); }
-std::string Gauges::csv_F() const { return table(t_, depth_, F_, 'F'); }
-std::string Gauges::csv_max() const { return table(t_, depth_, P_max_, 'P'); }
+std::string Gauges::csv_header(Table t) const {
+  std::string out = "t_us";
+  for (double d : depth_) out += fmt::format(",{}_{:g}mm", t == Table::burn_fraction ? 'F' : 'P', d);
+  return out + "\n";
+}
+
+std::string Gauges::csv_rows(Table t, std::size_t from) const {
+  const auto& cols = t == Table::pressure ? P_ : t == Table::pressure_max ? P_max_ : F_;
+  std::string out;
+  for (std::size_t k = from; k < t_.size(); ++k) {
+    // The shortest form that reads back as the same double: no digit of a sample is lost.
+    out += fmt::format("{}", t_[k]);
+    for (const auto& col : cols) out += fmt::format(",{}", col[k]);
+    out += "\n";
+  }
+  return out;
+}
 
 }  // namespace ignis::diagnostics

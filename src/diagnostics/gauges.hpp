@@ -31,13 +31,24 @@ class Gauges {
   const std::vector<std::vector<double>>& burn_fractions() const { return F_; }
   // Per sample k: the largest pressure read in (t_{k-1}, t_k] (the first: at t_0).
   const std::vector<std::vector<double>>& pressure_maxima() const { return P_max_; }
-  std::string csv() const;    // header t_us,P_<depth>mm,...
-  std::string csv_max() const;  // the maxima, same header
-  std::string csv_F() const;  // header t_us,F_<depth>mm,... (empty table without reaction)
+  // The tables as CSV: a header line, then the samples from row `from` on.
+  enum class Table { pressure, pressure_max, burn_fraction };
+  std::string csv_header(Table t) const;  // t_us,P_<depth>mm,... (F_<depth>mm for the burn)
+  std::string csv_rows(Table t, std::size_t from = 0) const;
+  std::string csv(Table t = Table::pressure) const { return csv_header(t) + csv_rows(t); }
+  std::size_t rows() const { return t_.size(); }
+
+  // The state between samples and the samples so far (a checkpoint).
+  template <class A>
+  void archive(A& a) {
+    a & x_ & t_prev_ & next_ & prev_ & t_ & P_ & F_ & P_max_ & running_max_;
+  }
 
  private:
   struct Reading {
     double P, v, F;
+    template <class A>
+    void archive(A& a) { a & P & v & F; }
   };
   template <int D>
   Reading read(const sph::ParticleSet<D>& p, double x) const;

@@ -4,6 +4,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "src/driver/progress.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/particle_snapshot.hpp"
+#include "src/io/run_directory.hpp"
 #include "src/io/summary.hpp"
 
 namespace ignis {
@@ -25,13 +27,62 @@ std::string vector_text(const sph::Vec<D>& x) {
   return s + ")";
 }
 
-// The gauges of the deck, sampled at the initial state and after every step.
+// The gauges of the deck, sampled at the initial state and after every step. With files to
+// stream to (gauges.csv, gauges_max.csv, gauges_F.csv), the new rows are appended every
+// `flush_interval` of simulated time (the snapshots'), at a checkpoint and at the end: a
+// killed run keeps its gauges up to then.
 template <int D>
 struct GaugeObserver : Observer<D> {
+  using Table = diagnostics::Gauges::Table;
   diagnostics::Gauges gauges;
   explicit GaugeObserver(diagnostics::Gauges g) : gauges(std::move(g)) {}
+
+  // Where the tables go; `open` creates the files with their headers (a continued run
+  // reopens them in archive() instead).
+  void stream_to(std::vector<std::pair<Table, std::string>> files, double flush_interval, bool open) {
+    targets_ = std::move(files);
+    flush_interval_ = flush_interval;
+    if (open)
+      for (const auto& [table, path] : targets_) files_.emplace_back(path, gauges.csv_header(table));
+  }
+  void flush() {
+    if (files_.empty()) return;
+    for (std::size_t k = 0; k < files_.size(); ++k) {
+      files_[k].append(gauges.csv_rows(targets_[k].first, written_));
+      files_[k].flush();
+    }
+    written_ = gauges.rows();
+  }
+
   void started(const Simulation<D>& s) override { gauges.sample(s.particles(), 0.0); }
-  void stepped(const Simulation<D>& s) override { gauges.sample(s.particles(), s.time()); }
+  void stepped(const Simulation<D>& s) override {
+    gauges.sample(s.particles(), s.time());
+    if (flush_interval_ > 0 && s.time() >= next_flush_ - 1e-12) {
+      flush();
+      next_flush_ = (std::floor(s.time() / flush_interval_ + 1e-9) + 1) * flush_interval_;
+    }
+  }
+  void finished(const Simulation<D>&) override { flush(); }
+
+  // A checkpoint flushes first: the files then hold every row, and their sizes are saved.
+  void archive(io::Archive& a) {
+    if (!a.is_loading()) flush();
+    a & gauges & written_ & next_flush_;
+    std::vector<std::uint64_t> sizes;
+    for (const auto& f : files_) sizes.push_back(f.size());
+    a & sizes;
+    if (!a.is_loading()) return;
+    if (sizes.size() != targets_.size()) throw std::runtime_error("checkpoint: the gauge files differ");
+    files_.clear();
+    for (std::size_t k = 0; k < targets_.size(); ++k)
+      files_.push_back(io::StreamFile::resume(targets_[k].second, sizes[k]));
+  }
+
+ private:
+  std::vector<std::pair<Table, std::string>> targets_;
+  std::vector<io::StreamFile> files_;
+  std::size_t written_ = 0;
+  double flush_interval_ = 0, next_flush_ = 0;
 };
 
 // The smallest distance between two particles over the initial spacing over the run, and its
@@ -47,6 +98,7 @@ struct PairingObserver : Observer<D> {
     update(s, all, false);
     update(s, intact, true);
   }
+  void archive(io::Archive& a) { a & all & intact; }
 
  private:
   static void update(const Simulation<D>& s, io::PairingFigure& f, bool intact_only) {
@@ -85,6 +137,7 @@ struct SnapshotObserver : Observer<D> {
   void finished(const Simulation<D>& s) override {
     if (s.time() != last_written) write(s);
   }
+  void archive(io::Archive& a) { a & series & next & last_written; }
 
  private:
   void due(const Simulation<D>& s) {

@@ -10,8 +10,14 @@
 
 #include <omp.h>
 
+#include <csignal>
+#include <functional>
+
 #include "src/deck/config.hpp"
 #include "src/diagnostics/compare.hpp"
+#include "src/driver/checkpoint.hpp"
+#include "src/driver/estimate.hpp"
+#include "src/driver/interrupt.hpp"
 #include "src/driver/observers.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/run_directory.hpp"
@@ -121,36 +127,102 @@ std::string scene_line(const Scene<D>& s) {
   return line;
 }
 
+// Everything a checkpoint holds beside the simulation: the observers' histories, the
+// totals at t = 0 and the wall time spent before (a continued run adds its own).
+template <int D>
+struct RunState {
+  Simulation<D>& sim;
+  GaugeObserver<D>& gauges;
+  PairingObserver<D>& pairing;
+  SnapshotObserver<D>* snapshots;
+  Totals& start;
+  double& wall_before;
+  std::function<double()> wall;
+
+  void archive(io::Archive& a) {
+    a & sim & gauges & pairing;
+    bool snaps = snapshots != nullptr;
+    a & snaps;
+    if (snaps != (snapshots != nullptr)) throw std::runtime_error("checkpoint: the snapshots differ");
+    if (snapshots) a & *snapshots;
+    a & start.mass & start.momentum & start.energy & start.kinetic;
+    double spent = a.is_loading() ? 0.0 : wall_before + wall();
+    a & spent;
+    if (a.is_loading()) wall_before = spent;
+  }
+};
+
+// Writes the checkpoint every `interval_s` of wall time (0: only when asked).
+template <int D>
+struct CheckpointObserver : Observer<D> {
+  RunState<D>& state;
+  std::string path, deck_echo;
+  double interval_s, last_s = 0;
+  CheckpointObserver(RunState<D>& st, std::string file, std::string echo, double interval)
+      : state(st), path(std::move(file)), deck_echo(std::move(echo)), interval_s(interval) {}
+
+  void stepped(const Simulation<D>&) override {
+    if (interval_s > 0 && state.wall() - last_s >= interval_s) save();
+  }
+  void save() {
+    io::Archive a = io::Archive::saving();
+    state.archive(a);
+    write_checkpoint(path, D, deck_echo, a);
+    last_s = state.wall();
+  }
+};
+
+const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
+
 template <int D>
 RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::string& out_dir,
-                     std::FILE* out) {
+                     std::FILE* out, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
-  auto wall = [wall0] {
+  std::function<double()> wall = [wall0] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
   Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction);
   const auto& p = sim.particles();
 
-  io::RunDirectory dir(out_dir);
-  dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
-  dir.log(fmt::format("{}, dx = {:.4g} um, h = {:.4g} um", scene_line(sim.scene()),
-                      cfg.scene.dx * 1e3, cfg.scene.dx * cfg.scene.h_over_dx * 1e3));
-  for (const auto& fact : sim.scene().facts) dir.log(fact);
-  if (sim.reaction())
-    dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
-                        sim.reaction()->F0max(), cfg.reaction.substeps_max,
-                        cfg.reaction.smoothing ? ", burn-ratio smoothing" : ""));
-
+  io::RunDirectory dir(out_dir, opt.restart ? io::DirectoryUse::resume
+                                : opt.overwrite ? io::DirectoryUse::overwrite
+                                                : io::DirectoryUse::fresh);
   GaugeObserver<D> gauges(diagnostics::Gauges(cfg.gauge_depths, cfg.gauge_interval,
                                               cfg.gauges_follow_material, sim.scene().gauge_material));
-  sim.add_observer(&gauges);
+  using Table = diagnostics::Gauges::Table;
+  std::vector<std::pair<Table, std::string>> gauge_files = {
+      {Table::pressure, dir.file("gauges.csv")}, {Table::pressure_max, dir.file("gauges_max.csv")}};
+  if (sim.reaction()) gauge_files.emplace_back(Table::burn_fraction, dir.file("gauges_F.csv"));
+  gauges.stream_to(gauge_files, cfg.snapshot_interval, !opt.restart);
   PairingObserver<D> pairing;
-  if (D > 1) sim.add_observer(&pairing);
   std::optional<SnapshotObserver<D>> snaps;
-  if (cfg.snapshots) {
-    snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end);
-    sim.add_observer(&*snaps);
+  if (cfg.snapshots) snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end);
+
+  Totals start;
+  double wall_before = 0;
+  RunState<D> state{sim, gauges, pairing, snaps ? &*snaps : nullptr, start, wall_before, wall};
+  const std::string echo = io::deck_echo(deck).dump();
+  CheckpointObserver<D> checkpoint(state, dir.file(kCheckpointFile), echo, cfg.checkpoint_interval_s);
+  if (opt.restart) {
+    io::Archive a = read_checkpoint(dir.file(kCheckpointFile), D, echo);
+    state.archive(a);
+    dir.remove("summary.json");  // the stopped run's, until this one writes its own
+    dir.log(fmt::format("ignis run {} --restart {}: continued from the checkpoint at t = {:.6g} us, "
+                        "step {}", deck.source(), out_dir, sim.time(), sim.steps()));
+  } else {
+    start = totals(p);
+    dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
+    dir.log(fmt::format("{}, dx = {:.4g} um, h = {:.4g} um", scene_line(sim.scene()),
+                        cfg.scene.dx * 1e3, cfg.scene.dx * cfg.scene.h_over_dx * 1e3));
+    for (const auto& fact : sim.scene().facts) dir.log(fact);
+    if (sim.reaction())
+      dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
+                          sim.reaction()->F0max(), cfg.reaction.substeps_max,
+                          cfg.reaction.smoothing ? ", burn-ratio smoothing" : ""));
   }
+  sim.add_observer(&gauges);
+  if (D > 1) sim.add_observer(&pairing);
+  if (snaps) sim.add_observer(&*snaps);
   std::optional<ProgressObserver<D>> progress;
   if (out) {
     progress.emplace(Progress(cfg.t_end, cfg.progress_interval_s, out,
@@ -158,27 +230,51 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                      wall, [&dir](const std::string& l) { dir.log(l); });
     sim.add_observer(&*progress);
   }
+  sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
 
-  const Totals start = totals(p);
   RunOutcome outcome;
+  auto fail = [&outcome](std::string why) {
+    if (outcome.exit_code != 0) return;  // the first failure is the run's
+    outcome.exit_code = 2;
+    outcome.exit = std::move(why);
+  };
   try {
     sim.run_until(cfg.t_end, [&](const Simulation<D>& s) {
+      if (stop_signal() != 0) return true;
       if (!(cfg.reaction.stop_at_detonation && s.reaction() && s.reaction()->detonated())) return false;
       dir.log(fmt::format("detonation at t = {:.6g} us: stopped (reaction.stop_at_detonation)", s.time()));
       return true;
     });
   } catch (const UnphysicalState& e) {
-    outcome.exit_code = 2;
-    outcome.exit = fmt::format("{} at step {}, t = {:.6g} us: {}", e.what(), sim.steps(), sim.time(),
-                               particle_state(p, e.particle));
+    fail(fmt::format("{} at step {}, t = {:.6g} us: {}", e.what(), sim.steps(), sim.time(),
+                     particle_state(p, e.particle)));
+  } catch (const io::OutputError& e) {
+    fail(fmt::format("output failed at step {}: {}", sim.steps(), e.what()));
+  } catch (const std::bad_alloc&) {
+    fail(fmt::format("out of memory at step {}, t = {:.6g} us (ignis info estimates a deck's "
+                     "memory)", sim.steps(), sim.time()));
   } catch (const std::runtime_error& e) {
-    outcome.exit_code = 2;
-    outcome.exit = fmt::format("{} (step {})", e.what(), sim.steps());
+    fail(fmt::format("{} (step {})", e.what(), sim.steps()));
+  }
+  if (outcome.exit_code == 0 && stop_signal() != 0 && sim.time() < cfg.t_end * (1 - 1e-12)) {
+    fail("interrupted");
+    dir.log_quietly(fmt::format("interrupted by {} at step {}, t = {:.6g} us: the last snapshot, a "
+                                "checkpoint (ignis run DECK --restart {}) and summary.json follow",
+                                signal_name(stop_signal()), sim.steps(), sim.time(), out_dir));
+    try {
+      checkpoint.save();  // before the last snapshot, which is not on the series' schedule
+    } catch (const std::exception& e) {
+      dir.log_quietly(std::string("cannot write the checkpoint: ") + e.what());
+    }
   }
   outcome.steps = sim.steps();
-  sim.finish();
-  outcome.wall_s = wall();
-  if (outcome.exit_code != 0) dir.log("FAILED: " + outcome.exit);
+  try {
+    sim.finish();
+  } catch (const std::exception& e) {
+    fail(fmt::format("output failed at the end: {}", e.what()));
+  }
+  outcome.wall_s = wall_before + wall();
+  if (outcome.exit_code != 0) dir.log_quietly("FAILED: " + outcome.exit);
 
   const Totals end = totals(p);
   io::RunFigures f;
@@ -208,74 +304,78 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   std::optional<io::ReactionFigures> rx;
   if (sim.reaction()) rx = reaction_figures(*sim.reaction(), cfg.reaction);
   f.reaction = rx ? &*rx : nullptr;
-  f.exit = outcome.exit;
-  dir.write("summary.json", io::summary_json(deck, f).dump());
   outcome.report = gauge_report(gauges.gauges, cfg.gauge_depths) + reaction_report(sim.reaction()) +
                    fmt::format("  drift: momentum {:.2e}, energy {:.2e} (of the impact's)\n",
                                f.drift_momentum, f.drift_energy);
-  dir.write("gauges.csv", gauges.gauges.csv());
-  dir.write("gauges_max.csv", gauges.gauges.csv_max());
-  if (sim.reaction()) {
-    dir.write("gauges_F.csv", gauges.gauges.csv_F());
-    dir.write("front.csv", front_csv(sim.reaction()->front()));
+  try {
+    if (sim.reaction()) dir.write("front.csv", front_csv(sim.reaction()->front()));
+  } catch (const io::OutputError& e) {
+    fail(fmt::format("output failed at the end: {}", e.what()));
   }
-  dir.log(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
-                      outcome.wall_s, outcome.exit, outcome.report));
+  // Last, and "ok" only when every other file is in place.
+  f.exit = outcome.exit;
+  try {
+    dir.write("summary.json", io::summary_json(deck, f).dump());
+  } catch (const io::OutputError& e) {
+    fail(fmt::format("output failed at the end: {}", e.what()));
+    outcome.exit = fmt::format("{}; no summary.json: {}", outcome.exit, e.what());
+  }
+  if (outcome.exit_code == 0) dir.remove(kCheckpointFile);  // the run is complete
+  dir.log_quietly(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
+                              outcome.wall_s, outcome.exit, outcome.report));
   return outcome;
 }
 
-template <int D>
-std::string describe_scene(const deck::Deck& deck, const RunConfig& cfg) {
-  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction);
-  sim.start();
-  const auto& p = sim.particles();
-  const auto& work = sim.work();
-  const double dt = sph::stable_dt(p, work.rates, cfg.cfl);
-  // The first step, taken at impact with the full closing speed in v_sig, is about the
-  // smallest of an inert run: t_end over it bounds the steps from above.
-  const double steps = cfg.t_end / dt;
-  // State, rates and step copies per particle; the neighbour lists and pair forces of both
-  // ends of a step per entry.
-  const double bytes_per_particle = 8.0 * (6 * D + 30);
-  const double bytes_per_entry = 2 * (4.0 + 8.0 * D);
-  std::string facts;
-  for (const auto& fact : sim.scene().facts) facts += "                " + fact + "\n";
-  return fmt::format(
-      "deck            {}\n"
-      "scene           {}\n"
-      "particles       {} ({}), {} ghosts, {:.1f} neighbours each\n"
-      "spacing         {:.4g} um (d/dx = {:g}), h = {:.4g} um\n"
-      "{}"
-      "first step      {:.4e} us\n"
-      "steps           at most ~{:.0f} to t = {:g} us\n"
-      "particle-steps  {:.3e}\n"
-      "memory (est.)   {:.1f} MB\n",
-      deck.source(), deck.string("scene.kind"), p.n_real, scene_line(sim.scene()), p.n_ghost(),
-      work.neighbours.mean(), cfg.scene.dx * 1e3, deck.number("resolution.d_over_dx"),
-      cfg.scene.dx * cfg.scene.h_over_dx * 1e3, facts, dt, steps, cfg.t_end, steps * p.n_real,
-      (bytes_per_particle * p.size() + bytes_per_entry * work.neighbours.entries()) / 1e6);
+std::string bytes_text(double b) {
+  if (b >= 1e9) return fmt::format("{:.2f} GB", b / 1e9);
+  if (b >= 1e6) return fmt::format("{:.1f} MB", b / 1e6);
+  return fmt::format("{:.0f} kB", b / 1e3);
+}
+
+std::string wall_text(double s) {
+  if (s >= 3600) return fmt::format("{:.1f} h", s / 3600);
+  if (s >= 60) return fmt::format("{:.1f} min", s / 60);
+  return fmt::format("{:.2g} s", s);
 }
 
 }  // namespace
 
-RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out) {
+RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out,
+                          const RunOptions& opt) {
   const RunConfig cfg = make_config(deck);
   omp_set_num_threads(cfg.threads);
+  if (!opt.force && !opt.restart) check_resources(estimate_run(cfg), cfg, out_dir);
   switch (cfg.scene.dimension) {
-    case 1: return run_scene<1>(deck, cfg, out_dir, out);
-    case 2: return run_scene<2>(deck, cfg, out_dir, out);
-    default: return run_scene<3>(deck, cfg, out_dir, out);
+    case 1: return run_scene<1>(deck, cfg, out_dir, out, opt);
+    case 2: return run_scene<2>(deck, cfg, out_dir, out, opt);
+    default: return run_scene<3>(deck, cfg, out_dir, out, opt);
   }
 }
 
 std::string describe_run(const deck::Deck& deck) {
   const RunConfig cfg = make_config(deck);
   omp_set_num_threads(cfg.threads);
-  switch (cfg.scene.dimension) {
-    case 1: return describe_scene<1>(deck, cfg);
-    case 2: return describe_scene<2>(deck, cfg);
-    default: return describe_scene<3>(deck, cfg);
-  }
+  const RunEstimate e = estimate_run(cfg);
+  const double available = available_memory_bytes();
+  return fmt::format(
+      "deck            {}\n"
+      "scene           {} ({}D)\n"
+      "particles       {:.6g}, {:.1f} neighbours each, {:.2f} ghosts per particle{}\n"
+      "spacing         {:.4g} um, h = {:.4g} um\n"
+      "first step      {:.4e} us\n"
+      "steps           at most ~{:.3g} to t = {:g} us\n"
+      "particle-steps  {:.3e}\n"
+      "memory (est.)   {}{}\n"
+      "output (est.)   {} ({:.0f} snapshots of {})\n"
+      "wall (est.)     ~{} on {} thread{} (an order of magnitude: bench/RESULTS.md's rates)\n",
+      deck.source(), deck.string("scene.kind"), cfg.scene.dimension, e.particles, e.neighbours,
+      e.ghosts_per_particle,
+      e.coarsening > 1 ? fmt::format(" (from a copy at {:.3g}x the spacing)", e.coarsening) : "",
+      cfg.scene.dx * 1e3, cfg.scene.dx * cfg.scene.h_over_dx * 1e3, e.first_dt, e.steps, cfg.t_end,
+      e.particle_steps, bytes_text(e.memory_bytes),
+      available > 0 ? fmt::format(" of {} available", bytes_text(available)) : "",
+      bytes_text(e.output_bytes), e.snapshots, bytes_text(e.snapshot_bytes), wall_text(e.wall_s),
+      cfg.threads, cfg.threads > 1 ? "s" : "");
 }
 
 }  // namespace ignis

@@ -15,13 +15,22 @@ struct RunOutcome {
   std::string report;      // the run's figures in a few lines, for people
 };
 
-// Runs the deck into `out_dir`; progress goes to `progress` (may be null for silence).
-// A failure (NaN, imaginary sound speed, step collapse) writes the last state as a snapshot
-// and a summary with `exit` saying why, and returns a non-zero exit code.
-RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir,
-                          std::FILE* progress = stderr);
+struct RunOptions {
+  bool overwrite = false;  // clear a directory holding another run (else refused)
+  bool restart = false;    // continue the run of out_dir from its checkpoint
+  bool force = false;      // run even where the estimate exceeds the memory or the disk
+};
 
-// What `ignis info` prints: particle counts, h, the first step, estimated steps and memory.
+// Runs the deck into `out_dir`; progress goes to `progress` (may be null for silence).
+// A failure (NaN, imaginary sound speed, step collapse, a failed write, a signal) writes the
+// last state as a snapshot and a summary with `exit` saying why, and returns exit code 2.
+// Throws ResourceRefusal (estimate.hpp) before anything is allocated or written when the
+// machine cannot hold the run, and io::OutputError when the directory cannot be used.
+RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir,
+                          std::FILE* progress = stderr, const RunOptions& options = {});
+
+// What `ignis info` prints: particles, h, the first step, steps, memory, output and wall
+// time, estimated without building the scene (estimate.hpp).
 std::string describe_run(const deck::Deck& deck);
 
 }  // namespace ignis

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 
 #include "particles/time_step.hpp"
 #include "src/deck/config.hpp"
+#include "src/io/particle_archive.hpp"
 #include "src/scene/reaction.hpp"
 #include "src/scene/scene.hpp"
 
@@ -137,8 +139,31 @@ class Simulation {
     run_until(t_end, [](const Simulation&) { return false; });
   }
 
+  // The run's state (a checkpoint): the particles, what the last step hands the next, the
+  // clock and the burn's history. Loaded into a simulation built from the same deck, it
+  // continues the run bit for bit. The materials, boundaries and settings are the deck's.
+  void archive(io::Archive& a) {
+    a & scene_.particles & work_ & t_ & dt_ & dt_first_ & particle_time_ & steps_;
+    bool burning = reaction_.has_value();
+    a & burning;
+    if (burning != reaction_.has_value())
+      throw std::runtime_error("checkpoint: the reaction differs from the deck's");
+    if (reaction_) a & *reaction_;
+    if (a.is_loading()) started_ = true;
+  }
+
+  // Every observer finishes, also when one fails (a full disk): the first failure is
+  // rethrown after the others had their turn.
   void finish() {
-    for (auto* o : observers_) o->finished(*this);
+    std::exception_ptr first;
+    for (auto* o : observers_) {
+      try {
+        o->finished(*this);
+      } catch (...) {
+        if (!first) first = std::current_exception();
+      }
+    }
+    if (first) std::rethrow_exception(first);
   }
 
   const sph::ParticleSet<D>& particles() const { return scene_.particles; }

@@ -1,8 +1,13 @@
-// HDF5 snapshots (one file per output time) and the XDMF series that lets ParaView open them.
+// HDF5 snapshots (one file per output time) and the XDMF series that lets ParaView and
+// meshio open them. A snapshot is written as NNNN.h5.tmp, closed with every HDF5 call
+// checked, and renamed into place; series.xmf is then rewritten atomically: both readers only
+// ever see complete files, and a run that dies keeps every snapshot written before.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "src/io/archive.hpp"
 
 namespace ignis::io {
 
@@ -16,19 +21,26 @@ struct SnapshotData {
   std::vector<std::pair<std::string, std::vector<std::int64_t>>> labels;  // material, id, ...
 };
 
+// The bytes of a snapshot's datasets (the file adds about a kilobyte of headers).
+std::size_t snapshot_bytes(const SnapshotData& s);
+
 class SnapshotSeries {
  public:
   explicit SnapshotSeries(std::string directory);  // RUN_DIR/snapshots
   // Writes NNNN.h5 and rewrites series.xmf, so the series stays valid if the run dies later.
+  // Throws OutputError (run_directory.hpp) naming the file.
   void write(const SnapshotData& s);
   std::size_t count() const { return entries_.size(); }
+  // A continued run: the entries of its checkpoint; snapshot files past them are removed.
+  void archive(Archive& a);
 
  private:
   struct Entry {
     std::string file;
     double time;
-    std::size_t n;
+    std::uint64_t n;
     std::vector<std::string> vectors, scalars, labels;
+    void archive(Archive& a) { a & file & time & n & vectors & scalars & labels; }
   };
   void write_xdmf() const;
   static std::string attribute(const std::string& name, bool vector, const char* number_type,

@@ -14,6 +14,8 @@ Json deck_echo(const deck::Deck& d);
 struct PairingFigure {
   double min_over_dx = 0, t_us = 0;
   std::string particle;  // the particle, its position and material
+  template <class A>
+  void archive(A& a) { a & min_over_dx & t_us & particle; }
 };
 
 struct ReactionFigures {

@@ -57,8 +57,16 @@ class DetonationFront {
   double speed() const { return speed_; }
   struct Point {
     double t, X;
+    template <class A>
+    void archive(A& a) { a & t & X; }
   };
   const std::vector<Point>& trajectory() const { return trajectory_; }
+
+  // What the front has seen so far (a checkpoint).
+  template <class A>
+  void archive(A& a) {
+    a & trajectory_ & front_ & speed_ & fast_ & fast_since_ & fast_since_t_ & detonated_ & L_run_ & t_det_;
+  }
 
  private:
   void advance_to(double X, double t) {

@@ -145,6 +145,27 @@ Scene<D> make_flyer_scene(const RunConfig& c) {
   return s;
 }
 
+double flyer_scene_particles(const RunConfig& c) {
+  auto count = [&c]<int D>() {
+    const auto& sc = c.scene;
+    sph::Vec<D> lo, hi;
+    lo[0] = -sc.thickness;
+    hi[0] = 0.0;
+    transverse_extent<D>(sc, sc.width, lo, hi);
+    // A curved flyer's polar lattice has the flat flyer's thickness and arc length.
+    const double flyer = sph::lattice_count<D>(lo, hi, sc.dx);
+    lo[0] = 0.0;
+    hi[0] = sc.pellet_length;
+    transverse_extent<D>(sc, sc.pellet_width, lo, hi);
+    return flyer + sph::lattice_count<D>(lo, hi, sc.dx);
+  };
+  switch (c.scene.dimension) {
+    case 1: return count.template operator()<1>();
+    case 2: return count.template operator()<2>();
+    default: return count.template operator()<3>();
+  }
+}
+
 template Scene<1> make_flyer_scene<1>(const RunConfig&);
 template Scene<2> make_flyer_scene<2>(const RunConfig&);
 template Scene<3> make_flyer_scene<3>(const RunConfig&);

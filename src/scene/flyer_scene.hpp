@@ -15,6 +15,9 @@ inline constexpr int kFlyerMaterial = 0, kPelletMaterial = 1;
 // The flyer scene's material table: the flyer's material, then the pellet's.
 MaterialTable flyer_scene_materials(const RunConfig& c);
 
+// The particles make_flyer_scene places, counted without placing them.
+double flyer_scene_particles(const RunConfig& c);
+
 template <int D>
 Scene<D> make_flyer_scene(const RunConfig& c);
 

@@ -29,6 +29,8 @@ struct SubstepStats {
   long steps = 0;
   double mean() const { return count > 0 ? sum / count : 0.0; }
   double mean_step_max() const { return steps > 0 ? step_max_sum / steps : 0.0; }
+  template <class A>
+  void archive(A& a) { a & max & sum & count & step_max_sum & steps; }
 };
 
 class Reaction {
@@ -54,6 +56,8 @@ class Reaction {
   struct FirstBurnt {
     bool detonated = false;
     double L_run = 0, t_det = 0;
+    template <class A>
+    void archive(A& a) { a & detonated & L_run & t_det; }
   };
   const FirstBurnt& first_burnt() const { return first_burnt_; }
   const DetonationFront& front() const { return front_; }
@@ -63,6 +67,10 @@ class Reaction {
   double F0max() const { return ig_.F0max; }
   const SubstepStats& substeps() const { return stats_; }
   long last_step_max() const { return last_step_max_; }
+
+  // The burn's history (a checkpoint); the rest is the deck's.
+  template <class A>
+  void archive(A& a) { a & max_F_ & first_burnt_ & front_ & stats_ & last_step_max_; }
 
  private:
   template <int D>
