@@ -53,3 +53,6 @@ target_compile_definitions(material_table_test PRIVATE IGNIS_SOURCE_DIR="${PROJE
 add_test(NAME verify_gas_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/test_verify_gas.py)
 target_compile_definitions(gas_dynamics_test PRIVATE IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ignis_test(pair_terms_test ignis_particles)
+ignis_test(output_test ignis_core)
+add_test(NAME restart_after_kill COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_after_kill.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
+add_test(NAME xdmf_readers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/xdmf_readers.py $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(cmake g++ make pkg-config
   libeigen3-dev libp4est-dev petsc-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev libtoml11-dev libcli11-dev libfmt-dev
-  python3-matplotlib python3-h5py python3-numpy hdf5-tools)
+  python3-matplotlib python3-h5py python3-numpy python3-meshio hdf5-tools)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

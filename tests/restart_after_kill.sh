@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# A run killed with SIGKILL mid-way keeps its gauges and snapshots up to then, and
+# `ignis run DECK --restart DIR` continues it to files equal, byte for byte, to those of the
+# same run never stopped (all but log.txt and summary.json, which hold wall times).
+# Usage: restart_after_kill.sh IGNIS_BINARY SOURCE_DIR
+set -euo pipefail
+ignis=$1
+deck=$2/examples/1d/flyer_inert.toml
+work=$(mktemp -d /tmp/ignis_restart_kill.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+sets=(--set resolution.d_over_dx=80 --set time.end_us=0.4 --set output.snapshot_interval_us=0.02
+      --set threads=1 --set output.checkpoint_interval_s=0.2)
+
+"$ignis" run "$deck" --out "$work/whole" "${sets[@]}" 2>/dev/null >/dev/null
+
+"$ignis" run "$deck" --out "$work/cut" "${sets[@]}" 2>/dev/null >/dev/null &
+pid=$!
+for _ in $(seq 1 3000); do
+  [ -f "$work/cut/checkpoint.bin" ] && break
+  sleep 0.01
+done
+kill -9 "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null && { echo "FAIL: the run ended before it was killed"; exit 1; }
+[ -f "$work/cut/summary.json" ] && { echo "FAIL: a killed run has a summary"; exit 1; }
+rows=$(($(wc -l < "$work/cut/gauges.csv") - 1))
+echo "killed: $rows gauge rows and $(ls "$work/cut/snapshots" | grep -c '\.h5$') snapshots kept"
+[ "$rows" -gt 0 ] || { echo "FAIL: no gauge rows kept"; exit 1; }
+
+"$ignis" run "$deck" --restart "$work/cut" "${sets[@]}" 2>/dev/null >/dev/null
+grep -q '"exit": "ok"' "$work/cut/summary.json" || { echo "FAIL: the restart did not end ok"; exit 1; }
+status=0
+compared=0
+while IFS= read -r f; do
+  case "$f" in log.txt | summary.json) continue ;; esac
+  compared=$((compared + 1))
+  cmp -s "$work/whole/$f" "$work/cut/$f" || { echo "FAIL: $f differs"; status=1; }
+done < <(cd "$work/whole" && find . -type f | sed 's|^\./||' | sort)
+[ "$compared" -gt 10 ] || { echo "FAIL: only $compared files compared"; status=1; }
+[ -f "$work/cut/checkpoint.bin" ] && { echo "FAIL: checkpoint left after a complete run"; status=1; }
+[ $status -eq 0 ] && echo "restart: $compared files equal to the uninterrupted run's"
+exit $status

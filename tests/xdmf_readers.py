@@ -1,0 +1,48 @@
+"""series.xmf is read as XDMF: parsed as XML (every DataItem names an existing dataset of
+the right shape), by meshio's XDMF time-series reader, and every snapshot carries the
+particle ids, unique, the same set in each (a particle can be followed).
+Usage: xdmf_readers.py IGNIS_BINARY SOURCE_DIR"""
+import os
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import h5py
+import meshio
+import numpy as np
+
+ignis, src = sys.argv[1], sys.argv[2]
+with tempfile.TemporaryDirectory() as work:
+    run = os.path.join(work, "run")
+    subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
+                    "--set", "resolution.d_over_dx=4", "--set", "time.end_us=0.02",
+                    "--set", "output.snapshot_interval_us=0.01"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    snap_dir = os.path.join(run, "snapshots")
+    root = ET.parse(os.path.join(snap_dir, "series.xmf")).getroot()
+    grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
+    assert len(grids) >= 3, f"{len(grids)} snapshots"
+    for g in grids:
+        topo = g.find("Topology")
+        n = int(topo.get("NumberOfElements"))
+        assert topo.find("DataItem") is not None, "the topology has no connectivity"
+        for item in g.iter("DataItem"):
+            file, name = item.text.strip().split(":/")
+            dims = tuple(int(d) for d in item.get("Dimensions").split())
+            with h5py.File(os.path.join(snap_dir, file), "r") as h:
+                shape = h[name].shape
+            assert shape[0] == n and int(np.prod(shape)) == int(np.prod(dims)), (file, name, shape, dims)
+
+    ids = None
+    with meshio.xdmf.TimeSeriesReader(os.path.join(snap_dir, "series.xmf")) as r:
+        points, cells = r.read_points_cells()
+        assert cells[0].type == "vertex" and len(cells[0].data) == len(points)
+        for k in range(r.num_steps):
+            t, point_data, _ = r.read_data(k)
+            step_ids = np.sort(np.asarray(point_data["id"]).ravel())
+            assert len(np.unique(step_ids)) == len(step_ids), f"ids repeat at t = {t}"
+            if ids is None:
+                ids = step_ids
+            assert np.array_equal(ids, step_ids), f"the ids change at t = {t}"
+        print(f"xdmf: {len(grids)} snapshots of {len(points)} particles read by meshio {meshio.__version__}")
