@@ -164,7 +164,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--json", json_path, "also write the figures as JSON to this file");
 
-  CLI11_PARSE(app, argc, argv);
+  // A usage error exits 64 (EX_USAGE, as an invalid deck does) with CLI11's message, not
+  // CLI11's own codes 105-114; --help and the like still print and exit 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, or the error to stderr
+    return code == static_cast<int>(CLI::ExitCodes::Success) ? 0 : 64;
+  }
   try {
     if (*run) {
       const auto deck = ignis::deck::Deck::load(deck_path, sets);

@@ -2,6 +2,10 @@
 // non-zero on them.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -36,6 +40,67 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 
 void expect_contains(const std::string& s, const std::string& part) {
   EXPECT_NE(s.find(part), std::string::npos) << "message: " << s << "\nexpected: " << part;
+}
+
+// A directory of the test's own (ctest runs tests side by side), emptied on the test's first
+// call.
+std::filesystem::path test_dir() {
+  static std::string emptied;
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto dir = std::filesystem::temp_directory_path() / ("ignis_deck_test_" + name);
+  if (emptied != name) {
+    std::filesystem::remove_all(dir);
+    emptied = name;
+  }
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// `ignis args...` as a child process (no shell: an argument may hold a newline).
+struct Ran {
+  int code = -1;  // the exit status, or -1 when the child did not exit (a signal)
+  std::string out, err;
+};
+
+Ran ignis_cli(const std::vector<std::string>& args) {
+  const auto dir = test_dir() / "cli";
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all{IGNIS_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Ran r;
+  if (posix_spawn(&pid, IGNIS_BINARY, &actions, nullptr, argv.data(), environ) != 0) {
+    posix_spawn_file_actions_destroy(&actions);
+    ADD_FAILURE() << "cannot start " << IGNIS_BINARY;
+    return r;
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
+// kGood, written where the test can give it to `ignis`.
+std::string good_deck_file() {
+  const auto deck = test_dir() / "good.toml";
+  std::ofstream(deck) << kGood;
+  return deck.string();
 }
 
 }  // namespace
@@ -127,6 +192,39 @@ TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {
   std::ifstream err(dir / "err.txt");
   const std::string text((std::istreambuf_iterator<char>(err)), {});
   expect_contains(text, "'flyer.thickness_um'");
+}
+
+// --- The command line: usage, --set, exit codes (README: 0 ok, 2 a failed run, 64 an
+// invalid deck or usage, 1 anything else) ---
+
+TEST(Cli, UsageErrorsExit64WithCli11sMessage) {
+  const auto deck = good_deck_file();
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  for (const auto& c : std::vector<Case>{
+           {{}, "subcommand"},
+           {{"frobnicate"}, "subcommand"},
+           {{"info"}, "deck"},
+           {{"info", deck, "--bogus"}, "--bogus"},
+           {{"sweep", deck, "--jobs", "0"}, "--jobs"},
+           {{"compare", "only_one"}, "dirs"},
+           {{"info", deck, "--set"}, "--set"}}) {
+    const Ran r = ignis_cli(c.args);
+    EXPECT_EQ(r.code, 64) << testing::PrintToString(c.args) << "\n" << r.err;
+    expect_contains(r.err, c.message);
+  }
+}
+
+TEST(Cli, HelpExitsZero) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--help"}, {"run", "--help"},
+                                                                {"sweep", "-h"}}) {
+    const Ran r = ignis_cli(args);
+    EXPECT_EQ(r.code, 0) << testing::PrintToString(args) << "\n" << r.err;
+    expect_contains(r.out, "Usage");
+    EXPECT_EQ(r.err, "");
+  }
 }
 
 TEST(Deck, ExampleDecksAreValid) {
