@@ -116,12 +116,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   auto* run = app.add_subcommand("run", "run one simulation");
   run->add_option("deck", deck_path, "the TOML deck")->required();
-  run->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+  // One key=value per --set (allow_extra_args(false)), so `run --set a=1 DECK` leaves DECK
+  // to the positional; repeat --set for more keys.
+  run->add_option("--set", sets, "override a deck key: key=value (repeatable)")
+      ->allow_extra_args(false);
   run->add_option("--out", out_dir, "run directory (default runs/<deck name>)");
 
   auto* info = app.add_subcommand("info", "validate a deck; print particles, h, dt, steps, memory");
   info->add_option("deck", deck_path, "the TOML deck")->required();
-  info->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+  info->add_option("--set", sets, "override a deck key: key=value (repeatable)")
+      ->allow_extra_args(false);
 
   std::string vary, critical, criterion = "detonates";
   double tol = 0.01;
@@ -143,7 +147,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   sweep->add_option("--jobs", jobs, "cases run at once (default: the cores)")
       ->check(CLI::PositiveNumber);
-  sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
+  sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)")
+      ->allow_extra_args(false);
   sweep->add_option("--out", out_dir, "sweep directory (default runs/sweep-<deck name>)");
 
   auto* keys = app.add_subcommand("keys", "print the deck reference (every key) as a Markdown table");

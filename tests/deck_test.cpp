@@ -227,6 +227,31 @@ TEST(Cli, HelpExitsZero) {
   }
 }
 
+TEST(Cli, EachSetTakesOneValueWhereverItStands) {
+  const auto deck = good_deck_file();
+  // The deck after a --set is the deck, not a second value of the --set.
+  Ran r = ignis_cli({"info", "--set", "resolution.d_over_dx=5", deck});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // Both --set apply, before or after the deck: the last one is refused by name.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"info", deck, "--set", "resolution.d_over_dx=5", "--set", "flyer.thickness_um=-1"},
+           {"info", "--set", "resolution.d_over_dx=5", "--set", "flyer.thickness_um=-1", deck},
+           {"info", "--set", "flyer.thickness_um=-1", deck, "--set", "resolution.d_over_dx=5"}}) {
+    r = ignis_cli(args);
+    EXPECT_EQ(r.code, 64) << testing::PrintToString(args) << "\n" << r.err;
+    expect_contains(r.err, "'flyer.thickness_um'");
+  }
+  // Two values for one --set are a usage error, not a silent second deck.
+  r = ignis_cli({"info", "--set", "resolution.d_over_dx=5", "threads=2", deck});
+  EXPECT_EQ(r.code, 64) << r.err;
+  // sweep's --set too: the deck is read (a bad --set key stops the sweep before any case).
+  r = ignis_cli({"sweep", "--set", "flyer.bogus=1", deck, "--vary", "flyer.velocity_km_s=2:3:1",
+                 "--out", (test_dir() / "sweep").string()});
+  EXPECT_EQ(r.code, 64) << r.err;
+  expect_contains(r.err, "'flyer.bogus'");
+  expect_contains(r.err, "unknown key");
+}
+
 TEST(Deck, ExampleDecksAreValid) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(std::string(IGNIS_SOURCE_DIR) + "/examples")) {
