@@ -194,6 +194,21 @@ TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {
   expect_contains(text, "'flyer.thickness_um'");
 }
 
+// --- --set ---
+
+TEST(Deck, OverrideWithANewlineIsRefused) {
+  // TOML would read the line after the newline as another key, or drop it.
+  for (const std::string& set : {std::string("flyer.velocity_km_s=2.5\nthreads=4"),
+                                 std::string("flyer.velocity_km_s=2.5\n"),
+                                 std::string("dissipation.mode=static\r"),
+                                 std::string("dissipation.mode=sta\x1btic")}) {
+    const auto m = error_of(kGood, {set});
+    expect_contains(m, "--set '");
+    expect_contains(m, "control character");
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
 // --- The command line: usage, --set, exit codes (README: 0 ok, 2 a failed run, 64 an
 // invalid deck or usage, 1 anything else) ---
 
@@ -250,6 +265,13 @@ TEST(Cli, EachSetTakesOneValueWhereverItStands) {
   EXPECT_EQ(r.code, 64) << r.err;
   expect_contains(r.err, "'flyer.bogus'");
   expect_contains(r.err, "unknown key");
+}
+
+TEST(Cli, SetWithANewlineExits64NamingTheSet) {
+  const Ran r = ignis_cli({"info", good_deck_file(), "--set", "flyer.velocity_km_s=2\nthreads=4"});
+  EXPECT_EQ(r.code, 64) << r.err;
+  expect_contains(r.err, "--set 'flyer.velocity_km_s=2\\nthreads=4'");
+  expect_contains(r.err, "control character");
 }
 
 TEST(Deck, ExampleDecksAreValid) {

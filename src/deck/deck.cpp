@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <string_view>
 #include <sstream>
 #include <toml.hpp>
 
@@ -20,6 +21,35 @@ std::string describe(const toml::value& v) {
   std::string s = os.str();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
+}
+
+// `text` as one printable line: control characters and other bytes outside printable ASCII
+// as \n, \t or \xNN, cut to about `max` characters with "..." where it was cut.
+std::string printable(std::string_view text, std::size_t max) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (out.size() >= max) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c >= 0x7f) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  return out;
+}
+
+// The first control character of a --set (tab aside), or npos: TOML would end the value at
+// a newline and read what follows as more keys, or drop it, so such a value is refused.
+std::size_t control_character(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t') || c == 0x7f) return i;
+  }
+  return std::string::npos;
 }
 
 bool in_range(const KeySpec& k, double x) {
@@ -97,9 +127,14 @@ Deck build(const toml::value& root, const std::string& name,
   std::map<std::string, std::pair<toml::value, std::string>> given;  // key -> (value, where)
   for (auto& [key, v] : entries) given[key] = {v, name};
   for (const auto& o : overrides) {
+    if (const auto at = control_character(o); at != std::string::npos)
+      throw DeckError(fmt::format(
+          "--set '{}': a control character ({}) at character {}; a --set is one line: give "
+          "each key its own --set",
+          printable(o, 200), printable(o.substr(at, 1), 8), at + 1));
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw DeckError(fmt::format("--set '{}': expected key=value", o));
+      throw DeckError(fmt::format("--set '{}': expected key=value", printable(o, 200)));
     const std::string key = o.substr(0, eq);
     given[key] = {parse_override_value(o.substr(eq + 1)), "--set"};
   }
