@@ -194,6 +194,58 @@ TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {
   expect_contains(text, "'flyer.thickness_um'");
 }
 
+// --- Decks that are not TOML, or not decks ---
+
+TEST(Deck, GarbageDeckIsNamedWithLineColumnAndAShortExcerpt) {
+  // Half a megabyte of one line: toml11's own message quotes the line whole.
+  const std::string garbage = "[flyer]\nthickness_um = 50\n" + std::string(500000, '#') + "\n" +
+                              std::string(400000, 'x');
+  const auto m = error_of(garbage);
+  expect_contains(m, "deck.toml");
+  expect_contains(m, "not valid TOML");
+  expect_contains(m, "line 4, column");
+  EXPECT_LT(m.size(), 600u) << m.substr(0, 2000);
+}
+
+TEST(Deck, TomlErrorNamesTheLineOfTheFirstError) {
+  const auto m = error_of("[flyer]\nthickness_um = 50\nvelocity_km_s = = 2\n[resolution\n");
+  expect_contains(m, "line 3, column");
+  expect_contains(m, "near: velocity_km_s = = 2");
+}
+
+TEST(Deck, ControlCharactersOfTheDeckAreNotEchoed) {
+  const auto m = error_of(std::string("thickness\x01\x02 = 50\n"));
+  expect_contains(m, "not valid TOML");
+  EXPECT_EQ(m.find('\x01'), std::string::npos) << m;
+}
+
+TEST(Deck, DeckOverTheBoundIsRefusedBeforeItIsRead) {
+  const auto dir = test_dir();
+  const auto deck = dir / "huge.toml";
+  std::ofstream(deck) << std::string(4 << 20, 'g');  // 4 MiB
+  try {
+    Deck::load(deck.string());
+    FAIL() << "no error";
+  } catch (const DeckError& e) {
+    const std::string m = e.what();
+    expect_contains(m, deck.string());
+    expect_contains(m, std::to_string(4 << 20) + " bytes");
+    expect_contains(m, std::to_string(ignis::deck::kMaxDeckBytes));
+    EXPECT_LT(m.size(), 400u) << m.substr(0, 2000);
+  }
+  // The same bound for text given to parse.
+  expect_contains(error_of(std::string(ignis::deck::kMaxDeckBytes + 1, ' ')), "more than the");
+}
+
+TEST(Deck, DirectoryIsNotADeck) {
+  try {
+    Deck::load(test_dir().string());
+    FAIL() << "no error";
+  } catch (const DeckError& e) {
+    expect_contains(e.what(), "a directory");
+  }
+}
+
 // --- --set ---
 
 TEST(Deck, OverrideWithANewlineIsRefused) {
@@ -272,6 +324,19 @@ TEST(Cli, SetWithANewlineExits64NamingTheSet) {
   EXPECT_EQ(r.code, 64) << r.err;
   expect_contains(r.err, "--set 'flyer.velocity_km_s=2\\nthreads=4'");
   expect_contains(r.err, "control character");
+}
+
+TEST(Cli, GarbageAndHugeDecksExit64WithAShortMessage) {
+  const auto dir = test_dir();
+  const auto garbage = dir / "garbage.toml", huge = dir / "huge.toml";
+  std::ofstream(garbage) << std::string(200000, '\xff') << "\n";
+  std::ofstream(huge) << std::string(4 << 20, 'g');
+  for (const auto& deck : {garbage, huge}) {
+    const Ran r = ignis_cli({"info", deck.string()});
+    EXPECT_EQ(r.code, 64) << r.err.substr(0, 2000);
+    expect_contains(r.err, deck.string());
+    EXPECT_LT(r.err.size(), 600u) << r.err.substr(0, 2000);
+  }
 }
 
 TEST(Deck, ExampleDecksAreValid) {

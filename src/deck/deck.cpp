@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <string_view>
 #include <sstream>
@@ -50,6 +53,29 @@ std::size_t control_character(const std::string& text) {
     if ((c < 0x20 && c != '\t') || c == 0x7f) return i;
   }
   return std::string::npos;
+}
+
+// What toml11 says of a deck that is not TOML, in a few lines whatever the file: the line
+// and column of the first error, toml11's reason (its first line), and the text around the
+// column (toml11's own message quotes the whole line, megabytes for a file with no newline).
+std::string toml_error(const std::string& name, const std::exception& e) {
+  std::string reason = e.what();
+  reason = reason.substr(0, reason.find('\n'));
+  if (reason.rfind("[error] ", 0) == 0) reason = reason.substr(8);
+  if (reason.rfind("toml::", 0) == 0 && reason.find(": ") != std::string::npos)
+    reason = reason.substr(reason.find(": ") + 2);
+  reason = printable(reason, 200);
+  const auto* te = dynamic_cast<const toml::exception*>(&e);
+  if (!te || te->location().line() == 0)
+    return fmt::format("{}: not valid TOML: {}", name, reason);
+  const auto& loc = te->location();
+  const std::string& line = loc.line_str();
+  const std::size_t col = loc.column() > 0 ? loc.column() - 1 : 0;  // 1-origin
+  const std::size_t from = col > 60 ? col - 60 : 0;
+  const std::string excerpt =
+      (from > 0 ? "..." : "") + printable(std::string_view(line).substr(std::min(from, line.size())), 120);
+  return fmt::format("{}: not valid TOML at line {}, column {}: {}{}", name, loc.line(),
+                     loc.column(), reason, excerpt.empty() ? "" : "\n  near: " + excerpt);
 }
 
 bool in_range(const KeySpec& k, double x) {
@@ -162,7 +188,20 @@ Deck Deck::from_values(std::map<std::string, Value> values, std::string source) 
   return d;
 }
 
+namespace {
+[[noreturn]] void too_large(const std::string& name, std::uintmax_t bytes) {
+  throw DeckError(fmt::format("{}: the deck is {} bytes, more than the {} bytes (1 MiB) a deck "
+                              "may have: is it the right file?",
+                              name, bytes, kMaxDeckBytes));
+}
+}  // namespace
+
 Deck Deck::load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw DeckError(fmt::format("{}: cannot open the deck: a directory", path));
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxDeckBytes) too_large(path, bytes);  // before reading any of it
   std::ifstream in(path);
   if (!in) throw DeckError(fmt::format("{}: cannot open the deck", path));
   std::stringstream text;
@@ -172,12 +211,13 @@ Deck Deck::load(const std::string& path, const std::vector<std::string>& overrid
 
 Deck Deck::parse(const std::string& toml_text, const std::string& name,
                  const std::vector<std::string>& overrides) {
+  if (toml_text.size() > kMaxDeckBytes) too_large(name, toml_text.size());
   std::istringstream in(toml_text);
   toml::value root;
   try {
     root = toml::parse(in, name);
   } catch (const std::exception& e) {
-    throw DeckError(fmt::format("{}: not valid TOML:\n{}", name, e.what()));
+    throw DeckError(toml_error(name, e));
   }
   return build(root, name, overrides);
 }

@@ -1,6 +1,7 @@
 // A validated deck: every key of the schema with its value, from the TOML file, the
 // command line's --set overrides, or the default.
 #pragma once
+#include <cstddef>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -15,10 +16,17 @@ struct DeckError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The largest deck file `load` reads (bytes): a deck is a page of keys, and anything much
+// larger is the wrong file (a snapshot, a log), refused before it is read.
+inline constexpr std::size_t kMaxDeckBytes = std::size_t{1} << 20;  // 1 MiB
+
 class Deck {
  public:
   // Parses `path`, applies `overrides` ("key=value", TOML syntax for the value; a bare word
-  // is taken as a string), validates every key and fills the defaults.
+  // is taken as a string), validates every key and fills the defaults. A file over
+  // kMaxDeckBytes, a deck that is not TOML (the message gives the line, the column and a
+  // short excerpt, never the whole file) and an override with a control character (a
+  // newline, say) are refused with a DeckError.
   static Deck load(const std::string& path, const std::vector<std::string>& overrides = {});
   // The same from TOML text (for tests and tools); `name` stands for the file in messages.
   static Deck parse(const std::string& toml_text, const std::string& name,
