@@ -261,6 +261,28 @@ TEST(Deck, OverrideWithANewlineIsRefused) {
   }
 }
 
+// --- Gauges ---
+
+TEST(Deck, DuplicateGaugePositionsAreRejected) {
+  try {
+    ignis::make_config(Deck::parse(kGood, "deck.toml", {"gauges.positions_mm=[0.5, 0.2, 0.5]"}));
+    FAIL() << "no error";
+  } catch (const DeckError& e) {
+    expect_contains(e.what(), "'gauges.positions_mm'");
+    expect_contains(e.what(), "0.5 twice");
+  }
+  // Two depths that would name one column of gauges.csv (6 significant digits).
+  try {
+    ignis::make_config(Deck::parse(kGood, "deck.toml", {"gauges.positions_mm=[0.1, 0.1000001]"}));
+    FAIL() << "no error";
+  } catch (const DeckError& e) {
+    expect_contains(e.what(), "'gauges.positions_mm'");
+    expect_contains(e.what(), "P_0.1mm");
+  }
+  EXPECT_NO_THROW(
+      ignis::make_config(Deck::parse(kGood, "deck.toml", {"gauges.positions_mm=[0.1, 0.10001]"})));
+}
+
 // --- The command line: usage, --set, exit codes (README: 0 ok, 2 a failed run, 64 an
 // invalid deck or usage, 1 anything else) ---
 
@@ -337,6 +359,15 @@ TEST(Cli, GarbageAndHugeDecksExit64WithAShortMessage) {
     expect_contains(r.err, deck.string());
     EXPECT_LT(r.err.size(), 600u) << r.err.substr(0, 2000);
   }
+}
+
+TEST(Cli, DuplicateGaugesExit64FromRun) {
+  const auto out = test_dir() / "run";
+  const Ran r = ignis_cli({"run", good_deck_file(), "--set", "gauges.positions_mm=[0.5,0.5]",
+                           "--out", out.string()});
+  EXPECT_EQ(r.code, 64) << r.err;
+  expect_contains(r.err, "'gauges.positions_mm'");
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
 }
 
 TEST(Deck, ExampleDecksAreValid) {

@@ -192,6 +192,22 @@ RunConfig make_config(const deck::Deck& d) {
           "{}: key 'gauges.positions_mm': expected depths within the pellet (<= "
           "pellet.length_mm = {:g}), got {:g}",
           d.source(), s.pellet_length, g));
+  // Each gauge is a column P_<depth>mm of gauges.csv with the depth at 6 significant digits
+  // (src/diagnostics/gauges.cpp): two depths of one name would make a file that `compare`
+  // refuses, so the deck refuses them first.
+  for (std::size_t i = 0; i < c.gauge_depths.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const double a = c.gauge_depths[j], b = c.gauge_depths[i];
+      if (fmt::format("{:g}", a) != fmt::format("{:g}", b)) continue;
+      throw deck::DeckError(
+          a == b ? fmt::format("{}: key 'gauges.positions_mm': expected distinct depths, got "
+                               "{:g} twice (entries {} and {})",
+                               d.source(), a, j + 1, i + 1)
+                 : fmt::format("{}: key 'gauges.positions_mm': expected distinct depths, got "
+                               "{:.17g} and {:.17g} (entries {} and {}), which share the "
+                               "gauge column P_{:g}mm",
+                               d.source(), a, b, j + 1, i + 1, a));
+    }
   c.gauge_interval = d.number("gauges.interval_ns") * 1e-3;
   c.gauges_follow_material = d.string("gauges.frame") == "material";
   c.snapshots = d.boolean("output.snapshots");
