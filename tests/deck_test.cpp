@@ -370,6 +370,33 @@ TEST(Cli, DuplicateGaugesExit64FromRun) {
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
 }
 
+TEST(Cli, ExitCodesAreTheReadmes) {
+  const auto deck = good_deck_file();
+  const auto dir = test_dir();
+  const std::vector<std::string> small{"--set", "resolution.d_over_dx=4", "--set",
+                                       "output.snapshots=false", "--set", "time.end_us=0.01"};
+  auto run = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", deck, "--out", (dir / name).string()};
+    args.insert(args.end(), small.begin(), small.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return ignis_cli(args);
+  };
+  // 0: the run reached its end time.
+  Ran r = run("ok", {});
+  EXPECT_EQ(r.code, 0) << r.err;
+  expect_contains(read_text(dir / "ok" / "summary.json"), "\"exit\": \"ok\"");
+  // 2: the run stopped on the way (here, at time.max_steps), its directory complete.
+  r = run("stopped", {"--set", "time.max_steps=2"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "stopped" / "summary.json"));
+  // 64: an invalid deck (a key the schema does not know).
+  r = run("bad", {"--set", "flyer.spin=3"});
+  EXPECT_EQ(r.code, 64) << r.err;
+  // 1: anything else (compare of run directories that do not exist).
+  r = ignis_cli({"compare", (dir / "none1").string(), (dir / "none2").string()});
+  EXPECT_EQ(r.code, 1) << r.err;
+}
+
 TEST(Deck, ExampleDecksAreValid) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(std::string(IGNIS_SOURCE_DIR) + "/examples")) {
