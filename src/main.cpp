@@ -119,7 +119,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   auto* run = app.add_subcommand("run", "run one simulation");
   run->add_option("deck", deck_path, "the TOML deck")->required();
-  run->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+  // One key=value per --set (allow_extra_args(false)), so `run --set a=1 DECK` leaves DECK
+  // to the positional; repeat --set for more keys.
+  run->add_option("--set", sets, "override a deck key: key=value (repeatable)")
+      ->allow_extra_args(false);
   auto* out_opt = run->add_option("--out", out_dir, "run directory (default runs/<deck name>)");
   ignis::RunOptions run_options;
   std::string restart_dir;
@@ -134,7 +137,8 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("info", "validate a deck; print particles, h, dt, steps, memory");
   info->add_option("deck", deck_path, "the TOML deck")->required();
-  info->add_option("--set", sets, "override a deck key: key=value (repeatable)");
+  info->add_option("--set", sets, "override a deck key: key=value (repeatable)")
+      ->allow_extra_args(false);
 
   std::string vary, critical, criterion = "detonates";
   double tol = 0.01;
@@ -156,7 +160,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   sweep->add_option("--jobs", jobs, "cases run at once (default: the cores)")
       ->check(CLI::PositiveNumber);
-  sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
+  sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)")
+      ->allow_extra_args(false);
   sweep->add_option("--out", out_dir, "sweep directory (default runs/sweep-<deck name>)");
 
   auto* keys = app.add_subcommand("keys", "print the deck reference (every key) as a Markdown table");
@@ -177,7 +182,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--json", json_path, "also write the figures as JSON to this file");
 
-  CLI11_PARSE(app, argc, argv);
+  // A usage error exits 64 (EX_USAGE, as an invalid deck does) with CLI11's message, not
+  // CLI11's own codes 105-114; --help and the like still print and exit 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, or the error to stderr
+    return code == static_cast<int>(CLI::ExitCodes::Success) ? 0 : 64;
+  }
   try {
     if (*run) {
       const auto deck = ignis::deck::Deck::load(deck_path, sets);
