@@ -21,13 +21,14 @@ std::string default_out_dir(const std::string& deck_path) {
   return "runs/" + std::filesystem::path(deck_path).stem().string();
 }
 
-// "key=a:b[:c]" -> key and the numbers.
+// "key=a:b[:c]" -> key and the numbers; a malformed range is a usage error (exit 64). The
+// numbers' values (finite, ordered, the count) are checked by the sweep itself.
 std::pair<std::string, std::vector<double>> parse_range(const std::string& flag,
                                                         const std::string& text, std::size_t n) {
+  const std::string expected = flag + ": expected key=" + (n == 3 ? "a:b:step" : "lo:hi");
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument(flag + ": expected key=" + (n == 3 ? "a:b:step" : "lo:hi") +
-                                ", got '" + text + "'");
+    throw ignis::UsageError(expected + ", got '" + text + "'");
   std::vector<double> xs;
   std::stringstream in(text.substr(eq + 1));
   std::string part;
@@ -35,12 +36,10 @@ std::pair<std::string, std::vector<double>> parse_range(const std::string& flag,
     char* end = nullptr;
     const double x = std::strtod(part.c_str(), &end);
     if (part.empty() || *end != '\0')
-      throw std::invalid_argument(flag + ": '" + part + "' is not a number in '" + text + "'");
+      throw ignis::UsageError(flag + ": '" + part + "' is not a number in '" + text + "'");
     xs.push_back(x);
   }
-  if (xs.size() != n)
-    throw std::invalid_argument(flag + ": expected key=" + (n == 3 ? "a:b:step" : "lo:hi") +
-                                ", got '" + text + "'");
+  if (xs.size() != n || text.back() == ':') throw ignis::UsageError(expected + ", got '" + text + "'");
   return {text.substr(0, eq), xs};
 }
 
@@ -145,6 +144,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sweep->add_option("--set", sets, "override a deck key in every case: key=value (repeatable)");
   sweep->add_option("--out", out_dir, "sweep directory (default runs/sweep-<deck name>)");
+  bool sweep_overwrite = false;
+  sweep->add_flag("--overwrite", sweep_overwrite,
+                  "the directory holds another sweep: remove its cases and run this one (without "
+                  "it such a directory is refused; the same sweep resumes)");
 
   auto* keys = app.add_subcommand("keys", "print the deck reference (every key) as a Markdown table");
 
@@ -180,24 +183,17 @@ int main(int argc, char** argv) {
     }
     if (*sweep) {
       if (vary.empty() == critical.empty())
-        throw std::invalid_argument("sweep: give one of --vary key=a:b:step or --critical key=lo:hi");
-      // Validate here, so that a bad deck or key fails before any case starts.
-      auto validate = [&](const std::string& key, double value) {
-        auto with_key = sets;
-        with_key.push_back(fmt::format("{}={:.17g}", key, value));
-        ignis::make_config(ignis::deck::Deck::load(deck_path, with_key));
-      };
+        throw ignis::UsageError("sweep: give one of --vary key=a:b:step or --critical key=lo:hi");
+      // The sweep checks the range and the deck before any case starts.
       ignis::SweepOptions opt{deck_path, sets,
                               out_dir.empty() ? "runs/sweep-" + std::filesystem::path(deck_path).stem().string()
                                               : out_dir,
-                              jobs, check_points};
+                              jobs, check_points, sweep_overwrite};
       if (!vary.empty()) {
         const auto [key, r] = parse_range("--vary", vary, 3);
-        validate(key, r[0]);
         return ignis::sweep_vary(opt, key, r[0], r[1], r[2]);
       }
       const auto [key, r] = parse_range("--critical", critical, 2);
-      validate(key, r[0]);
       return ignis::sweep_critical(opt, key, r[0], r[1], tol, ignis::parse_criterion(criterion));
     }
     if (*keys) {
