@@ -53,3 +53,7 @@ target_compile_definitions(material_table_test PRIVATE IGNIS_SOURCE_DIR="${PROJE
 add_test(NAME verify_gas_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/test_verify_gas.py)
 target_compile_definitions(gas_dynamics_test PRIVATE IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ignis_test(pair_terms_test ignis_particles)
+ignis_test(sweep_test ignis_core)
+target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
+                           IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_test ignis)
