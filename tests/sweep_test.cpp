@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "src/driver/sweep.hpp"
+#include "src/io/json.hpp"
 #include "tests/test_support.hpp"
 
 using namespace ignis;
@@ -45,6 +46,7 @@ pid_t start_ignis(const std::vector<std::string>& args, const std::string& log) 
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::ofstream(log, std::ios::trunc).close();  // no earlier run's lines are read as this one's
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -256,7 +258,21 @@ TEST(Sweep, ResumeSkipsFinishedCasesAndNeverReadsAStaleSummary) {
   EXPECT_NE(stale.output.find("2 cases, 1 run, 1 resumed"), std::string::npos) << stale.output;
   EXPECT_EQ(stale.output.find("12345"), std::string::npos) << stale.output;
   EXPECT_EQ(test::read_file(dir + "/sweep.csv").find("12345"), std::string::npos);
-  EXPECT_EQ(fs::last_write_time(s0), t0);
+
+  // Afresh (--overwrite clears the cases), then a run of the case's own deck that was
+  // interrupted: it is not finished, so that case runs again and the other is resumed.
+  const auto fresh = run_ignis(cat(args, {"--overwrite"}), dir + ".log");
+  ASSERT_EQ(fresh.code, 0) << fresh.output;
+  EXPECT_NE(fresh.output.find("2 cases, 2 run, 0 resumed"), std::string::npos) << fresh.output;
+  const auto t1_fresh = fs::last_write_time(s1);
+  std::string interrupted = test::read_file(s0);
+  const auto at = interrupted.find("\"exit\": \"ok\"");
+  ASSERT_NE(at, std::string::npos);
+  interrupted.replace(at, 12, "\"exit\": \"interrupted\"");
+  std::ofstream(s0) << interrupted;
+  const auto rerun = run_ignis(args, dir + ".log");
+  EXPECT_NE(rerun.output.find("2 cases, 1 run, 1 resumed"), std::string::npos) << rerun.output;
+  EXPECT_EQ(fs::last_write_time(s1), t1_fresh);
 }
 
 TEST(Sweep, AnotherSweepsDirectoryIsRefusedUnlessOverwrite) {
@@ -345,4 +361,30 @@ TEST(Sweep, KillingTheSweepEndsItsCases) {
   wait_for(sweep, 10);
   guard.pid = 0;
   EXPECT_TRUE(wait_until(10, [&] { return processes_mentioning(dir + "/case-").empty(); }));
+}
+
+TEST(Sweep, SigtermOfACriticalSearchKeepsItsBracket) {
+  const std::string dir = test::fresh_dir("sweep_critical_sigterm");
+  const std::string log = dir + ".log";
+  const pid_t sweep = start_ignis(
+      {"sweep", std::string(IGNIS_SOURCE_DIR) + "/examples/1d/flyer_reactive.toml", "--critical",
+       "flyer.velocity_km_s=1.5:2.6", "--tol", "1e-6", "--jobs", "2", "--set",
+       "resolution.d_over_dx=10", "--set", "output.snapshots=false", "--out", dir},
+      log);
+  KillOnExit guard{sweep};
+  // lo and hi have run: the bracket exists.
+  ASSERT_TRUE(wait_until(20, [&] { return test::read_file(log).find("[2/2]") != std::string::npos; }))
+      << test::read_file(log);
+  kill(sweep, SIGTERM);
+  const int status = wait_for(sweep, 20);
+  guard.pid = 0;
+  ASSERT_TRUE(status >= 0 && WIFEXITED(status)) << test::read_file(log);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << test::read_file(log);
+  const auto j = io::Json::parse(test::read_file(dir + "/critical.json"), "critical.json");
+  EXPECT_TRUE(j.at("interrupted").boolean());
+  EXPECT_GE(j.at("lo").number(), 1.5);
+  EXPECT_LE(j.at("hi").number(), 2.6);
+  EXPECT_LT(j.at("lo").number(), j.at("hi").number());
+  EXPECT_GE(data_rows(dir + "/sweep.csv"), 2u);
+  EXPECT_EQ(static_cast<double>(data_rows(dir + "/sweep.csv")), j.at("runs").number());
 }
