@@ -56,3 +56,7 @@ ignis_test(pair_terms_test ignis_particles)
 ignis_test(output_test ignis_core)
 add_test(NAME restart_after_kill COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_after_kill.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
 add_test(NAME xdmf_readers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/xdmf_readers.py $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
+ignis_test(sweep_test ignis_core)
+target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
+                           IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_test ignis)
