@@ -7,7 +7,7 @@ namespace {
 
 volatile std::sig_atomic_t received = 0;
 
-extern "C" void on_stop_signal(int s) {
+extern "C" void on_run_signal(int s) {
   received = s;
   struct sigaction fallback{};  // sigaction is async-signal-safe
   fallback.sa_handler = SIG_DFL;
@@ -19,7 +19,7 @@ extern "C" void on_stop_signal(int s) {
 
 void install_stop_handlers() {
   struct sigaction action{};
-  action.sa_handler = on_stop_signal;
+  action.sa_handler = on_run_signal;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);

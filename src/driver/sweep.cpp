@@ -41,7 +41,7 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;  // the last signal received
 volatile std::sig_atomic_t g_signals = 0; // how many were received
 
-extern "C" void on_stop_signal(int sig) {
+extern "C" void on_sweep_signal(int sig) {
   g_signal = sig;
   g_signals = g_signals + 1;
 }
@@ -53,7 +53,7 @@ class StopSignals {
     g_signal = 0;
     g_signals = 0;
     struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
+    sa.sa_handler = on_sweep_signal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: a sleep or wait returns early on the signal
     sigaction(SIGINT, &sa, &old_int_);
