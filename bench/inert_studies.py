@@ -48,7 +48,7 @@ def run(name, sets):
     if os.environ.get("REUSE") and os.path.exists(summary):  # score old runs again, no rerun
         with open(summary) as f:
             return out, json.load(f)
-    args = [IGNIS, "run", DECK, "--out", out, "--set", "output.snapshots=false"]
+    args = [IGNIS, "run", "--overwrite", DECK, "--out", out, "--set", "output.snapshots=false"]
     for s in sets:
         args += ["--set", s]
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

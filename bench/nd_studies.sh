@@ -37,16 +37,16 @@ for s in "${sections[@]}"; do
     sod)
       "$BUILD/bench/bench_sod_2d" 1 | tee "$OUT/sod_2d.md" ;;
     solution)
-      "$BUILD/ignis" run examples/2d/flyer_variable_domain_ref.toml --set output.snapshots=false \
+      "$BUILD/ignis" run --overwrite examples/2d/flyer_variable_domain_ref.toml --set output.snapshots=false \
         --out "$OUT/ref_6_2" | tee "$OUT/ref_6_2.txt"
       figures "$OUT/ref_6_2" | tee -a "$OUT/ref_6_2.txt" ;;
     fields)
-      "$BUILD/ignis" run examples/2d/flyer_variable_resolution_ref.toml --out "$OUT/ref_6_1" | tee "$OUT/ref_6_1.txt"
+      "$BUILD/ignis" run --overwrite examples/2d/flyer_variable_resolution_ref.toml --out "$OUT/ref_6_1" | tee "$OUT/ref_6_1.txt"
       figures "$OUT/ref_6_1" | tee -a "$OUT/ref_6_1.txt"
       $PY tools/plot_fields.py "$OUT/ref_6_1" --field pressure --time 0.1 --mirror --out bench/fig_6_2a.png
       $PY tools/plot_fields.py "$OUT/ref_6_1" --field burn_fraction --time 0.2 --mirror --out bench/fig_6_3a.png ;;
     stability3d)
-      "$BUILD/ignis" run examples/3d/flyer_3d.toml --set flyer.width_um=600 --set output.snapshot_interval_us=0.05 \
+      "$BUILD/ignis" run --overwrite examples/3d/flyer_3d.toml --set flyer.width_um=600 --set output.snapshot_interval_us=0.05 \
         --out "$OUT/3d_w600" | tee "$OUT/3d_w600.txt"
       figures "$OUT/3d_w600" | tee -a "$OUT/3d_w600.txt"
       $PY tools/plot_fields.py "$OUT/3d_w600" --field pressure --time 0.05 --mirror --out bench/fig_6_11b.png

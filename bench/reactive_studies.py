@@ -125,7 +125,7 @@ def f0max_thin():
 
 def run(name, sets):
     out = os.path.join(OUT, name)
-    subprocess.run([IGNIS, "run", DECK, "--out", out, *sets_args(sets)], check=True,
+    subprocess.run([IGNIS, "run", "--overwrite", DECK, "--out", out, *sets_args(sets)], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 IGNIS=${IGNIS:-./build/ignis}
 mkdir -p bench/out
 ref() {  # thickness velocity d_over_dx
-  "$IGNIS" run examples/1d/flyer_inert.toml --out "bench/out/ref_d$1_r$3_sad01" \
+  "$IGNIS" run --overwrite examples/1d/flyer_inert.toml --out "bench/out/ref_d$1_r$3_sad01" \
     --set flyer.thickness_um="$1" --set flyer.velocity_km_s="$2" --set resolution.d_over_dx="$3" \
     --set dissipation.mode=static --set dissipation.alpha=0.1 --set output.snapshots=false \
     --set gauges.interval_ns=0.25 > "bench/out/ref_d$1_r$3.log" 2>&1

@@ -55,7 +55,7 @@ def reference():
 
 def run(name, sets):
     out = os.path.join(OUT, name)
-    args = [IGNIS, "run", DECK, "--out", out, "--set", "output.snapshots=false",
+    args = [IGNIS, "run", "--overwrite", DECK, "--out", out, "--set", "output.snapshots=false",
             "--set", "gauges.interval_ns=0.05", "--set", "threads=1"]
     for s in sets:
         args += ["--set", s]
@@ -149,7 +149,7 @@ def detonation():
     for r, spacing in ((10, 5), (20, 2.5)):
         for eta in (2.0, 1.5):
             out = os.path.join(OUT, f"det_r{r}_h{eta}")
-            args = [IGNIS, "run", deck, "--out", out, "--set", "output.snapshots=false",
+            args = [IGNIS, "run", "--overwrite", deck, "--out", out, "--set", "output.snapshots=false",
                     "--set", "flyer.velocity_km_s=3.0", "--set", f"resolution.d_over_dx={r}",
                     "--set", "pellet.length_mm=6.5", "--set", "time.end_us=1.0",
                     "--set", "gauges.positions_mm=[0.5]", "--set", f"resolution.h_over_dx={eta}",

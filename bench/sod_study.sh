@@ -13,7 +13,7 @@ row() {  # name deck dx sets...
   local name=$1 deck=$2 dx=$3; shift 3
   local args=(--set gas.dx="$dx" --set threads=2)
   for s in "$@"; do args+=(--set "$s"); done
-  "$IGNIS" run "$deck" --out "$OUT/$name" "${args[@]}" > /dev/null 2>&1
+  "$IGNIS" run --overwrite "$deck" --out "$OUT/$name" "${args[@]}" > /dev/null 2>&1
   /usr/bin/python3 tools/verify_gas.py "$OUT/$name" --json "$OUT/$name.json" > /dev/null
   /usr/bin/python3 - "$OUT/$name.json" "$name" "$dx" <<'PY'
 import json, sys

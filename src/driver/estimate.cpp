@@ -50,8 +50,9 @@ RunEstimate estimate_scene(const RunConfig& cfg) {
   const bool tensors = p.has_strength() || cfg.sph.dissipation.reconstruct ||
                        cfg.sph.dissipation.mode == sph::Switch::cullen_dehnen;
   const double all = e.particles * (1 + e.ghosts_per_particle);
-  const double gauge_rows = std::floor(cfg.t_end / cfg.gauge_interval) + 2;
-  const double gauge_bytes = gauge_rows * (1 + 3.0 * static_cast<double>(cfg.gauge_depths.size())) * 8.0;
+  e.gauge_samples = std::floor(cfg.t_end / cfg.gauge_interval) + 2;
+  const double gauge_bytes = e.gauge_samples * (1 + 3.0 * static_cast<double>(cfg.gauge_depths.size())) * 8.0;
+  e.gauge_bytes = 2 * gauge_bytes;
   e.snapshot_bytes = static_cast<double>(io::snapshot_bytes(io::snapshot_of(p, 0.0))) /
                          std::max<std::size_t>(1, p.n_real) * e.particles + 4096;
   // Two of them at once: the vector growth of the sample tables; and one snapshot's arrays.
@@ -66,12 +67,6 @@ RunEstimate estimate_scene(const RunConfig& cfg) {
   return e;
 }
 
-std::string bytes_text(double b) {
-  if (b >= 1e9) return fmt::format("{:.1f} GB", b / 1e9);
-  if (b >= 1e6) return fmt::format("{:.1f} MB", b / 1e6);
-  return fmt::format("{:.0f} kB", b / 1e3);
-}
-
 // The nearest directory that exists on the way to path (the run directory may not yet).
 std::string existing_parent(std::string path) {
   namespace fs = std::filesystem;
@@ -82,6 +77,13 @@ std::string existing_parent(std::string path) {
 }
 
 }  // namespace
+
+std::string bytes_text(double b) {
+  if (b >= 1e12) return fmt::format("{:.3g} TB", b / 1e12);
+  if (b >= 1e9) return fmt::format("{:.2f} GB", b / 1e9);
+  if (b >= 1e6) return fmt::format("{:.1f} MB", b / 1e6);
+  return fmt::format("{:.0f} kB", b / 1e3);
+}
 
 RunEstimate estimate_run(const RunConfig& cfg) {
   switch (cfg.scene.dimension) {
@@ -107,11 +109,16 @@ void check_resources(const RunEstimate& e, const RunConfig& cfg, const std::stri
   const std::string scale =
       is_gas_scene(cfg.scene.kind) ? "gas.dx" : "resolution.d_over_dx (or the pellet's size)";
   const double memory = available_memory_bytes();
-  if (memory > 0 && e.memory_bytes > memory)
+  if (memory > 0 && e.memory_bytes > memory) {
+    const bool gauges = e.gauge_bytes > 0.5 * e.memory_bytes;
     throw ResourceRefusal(fmt::format(
-        "the run needs about {} of memory ({:.3g} particles, {:.0f} neighbours each) and the "
-        "machine has {} available: lower {}, or pass --force to run anyway",
-        bytes_text(e.memory_bytes), e.particles, e.neighbours, bytes_text(memory), scale));
+        "the run needs about {} of memory ({}) and the machine has {} available: {}, or pass "
+        "--force to run anyway",
+        bytes_text(e.memory_bytes),
+        gauges ? fmt::format("{:.3g} samples per gauge", e.gauge_samples)
+               : fmt::format("{:.3g} particles, {:.0f} neighbours each", e.particles, e.neighbours),
+        bytes_text(memory), gauges ? "raise gauges.interval_ns" : "lower " + scale));
+  }
   const double disk = static_cast<double>(io::free_space(existing_parent(out_dir)));
   if (e.output_bytes > disk)
     throw ResourceRefusal(fmt::format(

@@ -19,6 +19,8 @@ struct RunEstimate {
   double steps = 0;             // to time.end_us at the first step (an inert run's bound)
   double particle_steps = 0;
   double memory_bytes = 0;      // the particle state, the step's workspace, the gauges
+  double gauge_samples = 0;     // per gauge
+  double gauge_bytes = 0;       // the gauges' share of memory_bytes
   double snapshot_bytes = 0;    // one snapshot
   double snapshots = 0;
   double output_bytes = 0;      // snapshots, a checkpoint, gauges and log
@@ -27,6 +29,8 @@ struct RunEstimate {
 };
 
 RunEstimate estimate_run(const RunConfig& cfg);
+
+std::string bytes_text(double bytes);  // "3.2 MB", "1.50 GB"
 
 // The memory the machine has free for a run (MemAvailable), 0 when unknown.
 double available_memory_bytes();

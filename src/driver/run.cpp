@@ -326,12 +326,6 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   return outcome;
 }
 
-std::string bytes_text(double b) {
-  if (b >= 1e9) return fmt::format("{:.2f} GB", b / 1e9);
-  if (b >= 1e6) return fmt::format("{:.1f} MB", b / 1e6);
-  return fmt::format("{:.0f} kB", b / 1e3);
-}
-
 std::string wall_text(double s) {
   if (s >= 3600) return fmt::format("{:.1f} h", s / 3600);
   if (s >= 60) return fmt::format("{:.1f} min", s / 60);
