@@ -70,6 +70,7 @@ add_library(ignis_core STATIC
   src/driver/checkpoint.cpp
   src/driver/sweep.cpp
   src/io/json.cpp
+  src/io/archive.cpp
   src/io/run_directory.cpp
   src/io/snapshot.cpp
   src/io/summary.cpp

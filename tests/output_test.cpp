@@ -2,6 +2,9 @@
 // checkpoint and restart, and the estimate of what a run needs.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -211,4 +214,37 @@ TEST(Output, RunNeedingMoreMemoryThanTheMachineHasIsRefused) {
     EXPECT_NE(std::string(r.what()).find("resolution.d_over_dx"), std::string::npos) << r.what();
   }
   EXPECT_FALSE(fs::exists(dir));
+}
+
+// A streamed archive crosses its buffer both ways: small items around arrays larger than
+// the buffer (written and read straight), and many small ones that fill it.
+TEST(Output, StreamedArchiveRoundTripsAcrossItsBuffer) {
+  const std::string dir = test::fresh_dir("streamed_archive");
+  fs::create_directories(dir);
+  const std::string path = dir + "/a.bin";
+  std::vector<double> big(3'000'000);
+  for (std::size_t k = 0; k < big.size(); ++k) big[k] = 1.0 / static_cast<double>(k + 1);
+  std::vector<std::vector<std::uint32_t>> many(200'000, std::vector<std::uint32_t>{1, 2, 3});
+  std::string tail = "end";
+  int head = 7;
+  {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    io::Archive a = io::Archive::saving_to(fd, path);
+    a & head & big & many & tail;
+    a.finish();
+    ::close(fd);
+  }
+  std::vector<double> big2;
+  std::vector<std::vector<std::uint32_t>> many2;
+  std::string tail2;
+  int head2 = 0;
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  io::Archive b = io::Archive::loading_from(fd, fs::file_size(path), path);
+  b & head2 & big2 & many2 & tail2;
+  EXPECT_TRUE(b.at_end());
+  ::close(fd);
+  EXPECT_EQ(head2, head);
+  EXPECT_EQ(big2, big);
+  EXPECT_EQ(many2, many);
+  EXPECT_EQ(tail2, tail);
 }

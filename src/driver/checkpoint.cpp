@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <sstream>
 
 #include "src/deck/deck.hpp"
@@ -30,34 +35,60 @@ std::string first_difference(const std::string& a, const std::string& b) {
 }  // namespace
 
 void write_checkpoint(const std::string& path, int dimension, const std::string& deck_echo,
-                      const io::Archive& state) {
-  io::Archive head = io::Archive::saving();
-  std::string magic = kMagic, deck = deck_echo;
-  head & magic & dimension & deck;
-  io::write_file_atomically(path, head.bytes() + state.bytes());
+                      const std::function<void(io::Archive&)>& state) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw io::OutputError("cannot create " + tmp + ": " + std::strerror(errno));
+  try {
+    io::Archive a = io::Archive::saving_to(fd, tmp);
+    std::string magic = kMagic, deck = deck_echo;
+    a & magic & dimension & deck;
+    state(a);
+    a.finish();
+    if (::fsync(fd) != 0) throw io::OutputError("cannot write " + tmp + " (sync): " + std::strerror(errno));
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw io::OutputError("cannot write " + path + ": " + why);
+  }
 }
 
-io::Archive read_checkpoint(const std::string& path, int dimension, const std::string& deck_echo) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::OutputError("--restart: cannot read " + path + " (no checkpoint: the run "
-                                 "stopped before its first one)");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  io::Archive a = io::Archive::loading(std::move(bytes));
-  std::string magic, deck;
-  int dim = 0;
+void read_checkpoint(const std::string& path, int dimension, const std::string& deck_echo,
+                     const std::function<void(io::Archive&)>& state) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw io::OutputError("--restart: cannot read " + path + " (" + std::strerror(errno) +
+                          "; a run killed before its first checkpoint has none)");
+  struct stat st{};
+  ::fstat(fd, &st);
   try {
-    a & magic;
-  } catch (const std::runtime_error&) {
+    io::Archive a = io::Archive::loading_from(fd, static_cast<std::uint64_t>(st.st_size), path);
+    std::string magic, deck;
+    int dim = 0;
+    try {
+      a & magic;
+    } catch (const std::runtime_error&) {
+    }
+    if (magic != kMagic) throw io::OutputError("--restart: " + path + " is not an ignis checkpoint");
+    a & dim & deck;
+    if (dim != dimension)
+      throw deck::DeckError(fmt::format("--restart: the checkpoint is of a {}D run, the deck's is {}D",
+                                        dim, dimension));
+    if (deck != deck_echo)
+      throw deck::DeckError("--restart: the deck differs from the one the run was started with: " +
+                            first_difference(deck, deck_echo));
+    state(a);
+    if (!a.at_end()) throw std::runtime_error("checkpoint: " + path + " has more than the run's state");
+  } catch (...) {
+    ::close(fd);
+    throw;
   }
-  if (magic != kMagic) throw io::OutputError("--restart: " + path + " is not an ignis checkpoint");
-  a & dim & deck;
-  if (dim != dimension)
-    throw deck::DeckError(fmt::format("--restart: the checkpoint is of a {}D run, the deck's is {}D", dim,
-                                      dimension));
-  if (deck != deck_echo)
-    throw deck::DeckError("--restart: the deck differs from the one the run was started with: " +
-                          first_difference(deck, deck_echo));
-  return a;
+  ::close(fd);
 }
 
 }  // namespace ignis

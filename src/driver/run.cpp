@@ -165,9 +165,7 @@ struct CheckpointObserver : Observer<D> {
     if (interval_s > 0 && state.wall() - last_s >= interval_s) save();
   }
   void save() {
-    io::Archive a = io::Archive::saving();
-    state.archive(a);
-    write_checkpoint(path, D, deck_echo, a);
+    write_checkpoint(path, D, deck_echo, [this](io::Archive& a) { state.archive(a); });
     last_s = state.wall();
   }
 };
@@ -204,8 +202,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   const std::string echo = io::deck_echo(deck).dump();
   CheckpointObserver<D> checkpoint(state, dir.file(kCheckpointFile), echo, cfg.checkpoint_interval_s);
   if (opt.restart) {
-    io::Archive a = read_checkpoint(dir.file(kCheckpointFile), D, echo);
-    state.archive(a);
+    read_checkpoint(dir.file(kCheckpointFile), D, echo, [&state](io::Archive& a) { state.archive(a); });
     dir.remove("summary.json");  // the stopped run's, until this one writes its own
     dir.log(fmt::format("ignis run {} --restart {}: continued from the checkpoint at t = {:.6g} us, "
                         "step {}", deck.source(), out_dir, sim.time(), sim.steps()));
