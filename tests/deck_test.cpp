@@ -389,9 +389,23 @@ TEST(Cli, ExitCodesAreTheReadmes) {
   r = run("stopped", {"--set", "time.max_steps=2"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "stopped" / "summary.json"));
-  // 64: an invalid deck (a key the schema does not know).
+  // 64: an invalid deck (a key the schema does not know), or --out into another run's
+  // directory.
   r = run("bad", {"--set", "flyer.spin=3"});
   EXPECT_EQ(r.code, 64) << r.err;
+  r = run("ok", {});
+  EXPECT_EQ(r.code, 64) << r.err;
+  expect_contains(r.err, "holds another run");
+  // 3: refused before starting, the machine cannot hold it (the memory it would need).
+  r = run("huge", {"--set", "resolution.d_over_dx=1e6", "--set", "pellet.length_mm=100"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  expect_contains(r.err, "resolution.d_over_dx");
+  EXPECT_FALSE(std::filesystem::exists(dir / "huge"));
+  // A sweep is refused the same way before any case starts.
+  r = ignis_cli({"sweep", deck, "--vary", "resolution.d_over_dx=5e5:1e6:5e5", "--set",
+                 "pellet.length_mm=100", "--out", (dir / "huge_sweep").string()});
+  EXPECT_EQ(r.code, 3) << r.err;
+  expect_contains(r.err, "sweep:");
   // 1: anything else (compare of run directories that do not exist).
   r = ignis_cli({"compare", (dir / "none1").string(), (dir / "none2").string()});
   EXPECT_EQ(r.code, 1) << r.err;

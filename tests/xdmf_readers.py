@@ -46,3 +46,18 @@ with tempfile.TemporaryDirectory() as work:
                 ids = step_ids
             assert np.array_equal(ids, step_ids), f"the ids change at t = {t}"
         print(f"xdmf: {len(grids)} snapshots of {len(points)} particles read by meshio {meshio.__version__}")
+
+    # ParaView's Xdmf3 reader, where ParaView is installed (python3-paraview gives pvpython).
+    if os.path.exists("/usr/bin/pvpython"):
+        script = (
+            "import sys\nfrom paraview.simple import Xdmf3ReaderS\n"
+            "r = Xdmf3ReaderS(FileName=[sys.argv[1]])\n"
+            "r.UpdatePipeline(r.TimestepValues[-1])\n"
+            "print(r.GetDataInformation().GetNumberOfPoints(), len(r.TimestepValues), "
+            "'pressure' in r.PointData.keys())\n")
+        out = subprocess.run(["/usr/bin/pvpython", "-c", script, os.path.join(snap_dir, "series.xmf")],
+                             capture_output=True, text=True, timeout=300).stdout.split()
+        assert out[-3:] == [str(len(points)), str(len(grids)), "True"], out
+        print(f"xdmf: ParaView's Xdmf3 reader: {out[-3]} points, {out[-2]} times")
+    else:
+        print("xdmf: ParaView not installed here: its reader not checked")

@@ -67,15 +67,6 @@ RunEstimate estimate_scene(const RunConfig& cfg) {
   return e;
 }
 
-// The nearest directory that exists on the way to path (the run directory may not yet).
-std::string existing_parent(std::string path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path q = fs::absolute(path, ec);
-  while (!q.empty() && !fs::exists(q, ec)) q = q.parent_path();
-  return q.empty() ? "." : q.string();
-}
-
 }  // namespace
 
 std::string bytes_text(double b) {
@@ -119,14 +110,14 @@ void check_resources(const RunEstimate& e, const RunConfig& cfg, const std::stri
                : fmt::format("{:.3g} particles, {:.0f} neighbours each", e.particles, e.neighbours),
         bytes_text(memory), gauges ? "raise gauges.interval_ns" : "lower " + scale));
   }
-  const double disk = static_cast<double>(io::free_space(existing_parent(out_dir)));
+  const double disk = static_cast<double>(io::free_space(out_dir));
   if (e.output_bytes > disk)
     throw ResourceRefusal(fmt::format(
         "the run writes about {} ({:.0f} snapshots of {}, checkpoints and gauges) and {} has {} "
         "free: raise output.snapshot_interval_us, set output.snapshots = false, lower {} or "
         "gauges.interval_ns's sample count, or pass --force to run anyway",
         bytes_text(e.output_bytes), e.snapshots, bytes_text(e.snapshot_bytes),
-        existing_parent(out_dir), bytes_text(disk), scale));
+        io::existing_parent(out_dir), bytes_text(disk), scale));
 }
 
 }  // namespace ignis

@@ -1,5 +1,7 @@
 #include "src/driver/sweep.hpp"
 
+#include "src/driver/estimate.hpp"
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
@@ -25,6 +27,7 @@
 
 #include "src/deck/config.hpp"
 #include "src/io/json.hpp"
+#include "src/io/run_directory.hpp"
 #include "src/io/summary.hpp"
 
 namespace ignis {
@@ -256,11 +259,34 @@ void write_csv(const std::string& path, const std::string& key, std::vector<Case
   write_atomic(path, out);
 }
 
-// Fails before any case starts if the deck, the overrides or the key are wrong.
-void validate_deck(const SweepOptions& opt, const std::string& key, double value) {
-  auto sets = opt.sets;
-  sets.push_back(key_setting(key, value));
-  make_config(deck::Deck::load(opt.deck, sets));
+// Fails before any case starts if the deck, the overrides or the key are wrong, or if
+// `jobs` cases at once (each as large as the larger end of the range) need more memory than
+// the machine has, or all `cases` more disk than there is (ResourceRefusal, exit 3).
+void validate_deck(const SweepOptions& opt, const std::string& key, double first, double last,
+                   std::size_t cases) {
+  RunEstimate largest;
+  for (double value : {first, last}) {
+    auto sets = opt.sets;
+    sets.push_back(key_setting(key, value));
+    const RunEstimate e = estimate_run(make_config(deck::Deck::load(opt.deck, sets)));
+    if (e.memory_bytes > largest.memory_bytes) largest.memory_bytes = e.memory_bytes;
+    if (e.output_bytes > largest.output_bytes) largest.output_bytes = e.output_bytes;
+  }
+  const double at_once = static_cast<double>(std::min<std::size_t>(cases, static_cast<std::size_t>(opt.jobs)));
+  const double memory = available_memory_bytes();
+  if (memory > 0 && at_once * largest.memory_bytes > memory)
+    throw ResourceRefusal(fmt::format(
+        "sweep: {:.0f} cases at once need about {} of memory ({} each) and the machine has {} "
+        "available: lower --jobs, or the cases' resolution",
+        at_once, bytes_text(at_once * largest.memory_bytes), bytes_text(largest.memory_bytes),
+        bytes_text(memory)));
+  const double disk = static_cast<double>(io::free_space(opt.out));
+  const double output = static_cast<double>(cases) * largest.output_bytes;
+  if (output > disk)
+    throw ResourceRefusal(fmt::format(
+        "sweep: {} cases write about {} and {} has {} free: set output.snapshots=false or raise "
+        "output.snapshot_interval_us with --set, or sweep fewer values",
+        cases, bytes_text(output), opt.out, bytes_text(disk)));
 }
 
 // What identifies a sweep in its directory's sweep.json.
@@ -541,7 +567,7 @@ std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& ke
 
 int sweep_vary(const SweepOptions& opt, const std::string& key, double a, double b, double step) {
   const auto values = vary_values(key, a, b, step);
-  validate_deck(opt, key, values.front());
+  validate_deck(opt, key, values.front(), values.back(), values.size());
   const auto lock = claim_directory(opt, sweep_identity(opt, "vary", key, {a, b, step}));
   StopSignals signals;
   std::vector<CaseResult> results;
@@ -566,7 +592,11 @@ int sweep_vary(const SweepOptions& opt, const std::string& key, double a, double
 int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, double hi,
                    double tol, Criterion criterion) {
   check_critical_range(key, lo, hi, tol);
-  validate_deck(opt, key, lo);
+  // Bisection rounds of `jobs` points until the bracket is below tol, and the two ends and
+  // the check runs.
+  const double bisections = std::ceil(std::log((hi - lo) / tol) / std::log(opt.jobs + 1.0));
+  validate_deck(opt, key, lo, hi,
+                static_cast<std::size_t>(2 + std::max(0.0, bisections) * opt.jobs + opt.check_points));
   io::Json identity = sweep_identity(opt, "critical", key, {lo, hi});
   identity.set("tol", tol);
   identity.set("criterion", criterion_name(criterion));

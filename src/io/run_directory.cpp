@@ -44,9 +44,17 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+std::string existing_parent(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path q = fs::absolute(path, ec);
+  while (!q.empty() && q != q.parent_path() && !fs::exists(q, ec)) q = q.parent_path();
+  return q.empty() ? "." : q.string();
+}
+
 std::uint64_t free_space(const std::string& path) {
   struct statvfs s{};
-  if (::statvfs(path.c_str(), &s) != 0) return UINT64_MAX;  // unknown: no refusal on it
+  if (::statvfs(existing_parent(path).c_str(), &s) != 0) return UINT64_MAX;  // unknown
   return static_cast<std::uint64_t>(s.f_bavail) * s.f_frsize;
 }
 

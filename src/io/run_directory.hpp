@@ -24,7 +24,11 @@ struct DirectoryRefusal : OutputError {
 // left as it was.
 void write_file_atomically(const std::string& path, const std::string& content);
 
-// The free space of the file system holding path (bytes available to this user).
+// The nearest directory on the way to path that exists (a run directory may not yet).
+std::string existing_parent(const std::string& path);
+
+// The free space of the file system that holds path, or would (bytes available to this
+// user; the largest number when unknown).
 std::uint64_t free_space(const std::string& path);
 
 // A file written as the run goes: appended, flushed to the system on request, and cut back
