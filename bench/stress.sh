@@ -109,5 +109,21 @@ report "sweep --critical --tol 1e-300" 64 $rc ""
   --set resolution.d_over_dx=5 --set time.end_us=0.01 --set output.snapshots=false >/dev/null 2>&1; rc=$?
 report "sweep of values 5e-11 apart" 0 $rc "case directories: $(ls -d "$work"/sw3/*/ 2>/dev/null | wc -l)"
 
+sweep_sets=(--set resolution.d_over_dx=80 --set output.snapshots=false --set threads=1 --jobs 2)
+"$ignis" sweep $deck --vary flyer.velocity_km_s=2:2.4:0.1 --out "$work/sw4" "${sweep_sets[@]}" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 3000); do [ -n "$(ls "$work"/sw4/case-*/log.txt 2>/dev/null)" ] && break; sleep 0.01; done
+sleep 0.5; kill -TERM $pid; wait $pid; rc=$?
+sleep 0.2
+report "SIGTERM to a sweep" 2 $rc "sweep.csv rows: $(($(wc -l < "$work/sw4/sweep.csv" 2>/dev/null || echo 1) - 1)); cases still running: $(pgrep -f "$work/sw4/case" | wc -l)"
+"$ignis" sweep $deck --vary flyer.velocity_km_s=2:2.4:0.1 --out "$work/sw4" "${sweep_sets[@]}" >"$work/out8" 2>&1; rc=$?
+report "the same sweep again: resumes" 0 $rc "$(tail -n 1 "$work/out8" | cut -c1-100)"
+"$ignis" sweep $deck --vary flyer.velocity_km_s=2:2.4:0.1 --out "$work/sw5" "${sweep_sets[@]}" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 3000); do [ -n "$(ls "$work"/sw5/case-*/log.txt 2>/dev/null)" ] && break; sleep 0.01; done
+kill -9 $pid; wait $pid 2>/dev/null; rc=$?
+sleep 0.5
+report "kill -9 of a sweep: its cases end too" 137 $rc "cases still running: $(pgrep -f "$work/sw5/case" | wc -l)"
+
 echo "stress: $fails case(s) not as expected"
 exit $((fails > 0))
