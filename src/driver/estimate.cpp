@@ -55,8 +55,9 @@ RunEstimate estimate_scene(const RunConfig& cfg) {
   e.gauge_bytes = 2 * gauge_bytes;
   e.snapshot_bytes = static_cast<double>(io::snapshot_bytes(io::snapshot_of(p, 0.0))) /
                          std::max<std::size_t>(1, p.n_real) * e.particles + 4096;
-  // Two of them at once: the vector growth of the sample tables; and one snapshot's arrays.
-  e.memory_bytes = all * bytes_per_particle(D, tensors) +
+  // Two of them at once: the vector growth of the sample tables; and one snapshot's arrays;
+  // and the process itself (its libraries: 19 MB resident for a run of 60 particles).
+  e.memory_bytes = 20e6 + all * bytes_per_particle(D, tensors) +
                    e.particles * e.neighbours * bytes_per_entry(D) + 2 * gauge_bytes + e.snapshot_bytes;
   e.snapshots = cfg.snapshots ? std::floor(cfg.t_end / cfg.snapshot_interval) + 2 : 0;
   // A checkpoint holds the state, the rates and the lists; gauges are text of ~20 bytes a
