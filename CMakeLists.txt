@@ -47,9 +47,12 @@ add_library(ignis_verification STATIC
 target_include_directories(ignis_verification PUBLIC ${PROJECT_SOURCE_DIR})
 
 # grid/ and coupling/: p4est and PETSc live only here.
-add_library(ignis_grid STATIC grid/forest.cpp)
+add_library(ignis_grid STATIC grid/p4est_session.cpp grid/forest_1d.cpp grid/forest_p4est.cpp
+  grid/forest_p8est.cpp)
 target_include_directories(ignis_grid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_grid PUBLIC ignis::p4est MPI::MPI_C)
+# p4est's headers include mpi.h; its C++ bindings would need libmpi_cxx.
+target_compile_definitions(ignis_grid PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
 add_library(ignis_coupling STATIC coupling/petsc_context.cpp)
 target_include_directories(ignis_coupling PUBLIC ${PROJECT_SOURCE_DIR})

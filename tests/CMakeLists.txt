@@ -60,3 +60,4 @@ ignis_test(sweep_test ignis_core)
 target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
                            IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_test ignis)
+ignis_mpi_test(grid_test ignis_grid)

@@ -7,12 +7,14 @@
 #include "grid/forest.hpp"
 
 TEST(Dependencies, P4estRefinesAndBalances) {
-  ignis::grid::Forest2 f(2);  // 4 x 4 leaves
-  EXPECT_EQ(f.leaves(), 16u);
+  ignis::grid::Forest<2> f({0.0, 0.0}, 1.0, {1, 1}, 2, 6);  // 4 x 4 leaves
+  EXPECT_EQ(f.size(), 16u);
   // Refine the one leaf containing the corner (0.1, 0.1): 16 - 1 + 4 = 19 leaves; the 2:1
   // balance needs nothing more after a single level.
-  f.refine_where([](double x, double y) { return x < 0.25 && y < 0.25; });
-  EXPECT_EQ(f.leaves(), 19u);
+  std::vector<int> tags(f.size(), 0);
+  tags[f.locate({0.1, 0.1})] = 1;
+  f.adapt(tags);
+  EXPECT_EQ(f.size(), 19u);
 }
 
 TEST(Dependencies, PetscSolvesTheDiscreteLaplacian) {
