@@ -162,3 +162,39 @@ TYPED_TEST(ForestTest, AdaptMapCarriesDataAndCoarseningStopsAtMinLevel) {
 }
 
 }  // namespace
+
+#include "grid/binning.hpp"
+
+namespace {
+
+// Every point lands in the leaf that holds it, each leaf's points are one range in leaf
+// order, and binning the binned points again changes nothing.
+TYPED_TEST(ForestTest, BinsArePointsInLeafOrder) {
+  constexpr int D = TypeParam::D;
+  std::array<double, D> lo{}, centre{};
+  std::array<int, D> trees{};
+  for (int k = 0; k < D; ++k) {
+    trees[k] = 2;
+    centre[k] = 0.8;
+  }
+  Forest<D> f(lo, 1.0, trees, 1, 5);
+  refine_toward<D>(f, centre, 3);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  std::vector<std::array<double, D>> x(2000);
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng);
+  const Bins b = bin_points<D>(f, x);
+  ASSERT_EQ(b.start.back(), x.size());
+  for (std::size_t k = 0; k < f.size(); ++k)
+    for (std::uint32_t i = b.start[k]; i < b.start[k + 1]; ++i) {
+      EXPECT_TRUE(holds<D>(f.leaf(k), x[b.order[i]]));
+      EXPECT_EQ(b.leaf[b.order[i]], k);
+    }
+  std::vector<std::array<double, D>> sorted;
+  for (std::uint32_t i : b.order) sorted.push_back(x[i]);
+  const Bins again = bin_points<D>(f, sorted);
+  for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(again.order[i], i);
+}
+
+}  // namespace
