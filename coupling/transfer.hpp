@@ -19,6 +19,7 @@
 #include <limits>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 #include "grid/binning.hpp"
@@ -41,13 +42,77 @@ std::vector<std::array<double, D>> points_of(const sph::ParticleSet<D>& p) {
   return x;
 }
 
+// One old particle's share for one new particle: `weight` of old particle `from`'s amounts
+// go to new particle `to`; each old particle's weights sum to one.
+struct Weight {
+  std::uint32_t from;
+  std::int64_t to;
+  double weight;
+};
+
+// The new particles' state from the old ones' amounts and the weights (the rules at the top
+// of this file); new particles without mass are removed, the rest take new ids.
 template <int D>
-TransferReport transfer(const grid::Forest<D>& f, const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
+void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, const std::vector<Weight>& pairs,
+                   TransferReport& report) {
   using Set = sph::ParticleSet<D>;
-  TransferReport report;
+  const std::size_t n_new = to.size();
+  std::vector<double> mass(n_new, 0.0), volume(n_new, 0.0), total_energy(n_new, 0.0), failed_mass(n_new, 0.0);
+  for (const auto& w : pairs) {
+    const std::size_t a = w.from, j = static_cast<std::size_t>(w.to);
+    const double m = w.weight * from.m[a];
+    mass[j] += m;
+    volume[j] += m / from.rho[a];
+    total_energy[j] += m * (from.e[a] + 0.5 * from.v[a].squaredNorm());
+    if (!from.failed.empty() && from.failed[a]) failed_mass[j] += m;
+  }
+  // Every intensive field: the mass-weighted mean over what each new particle received.
+  std::apply([&](const auto&... fl) {
+    auto mean = [&](const auto& field) {
+      if (field.transfer != sph::Transfer::intensive) return;
+      const auto& old_values = from.*(field.member);
+      auto& new_values = to.*(field.member);
+      if (old_values.empty()) return;
+      using T = typename std::remove_reference_t<decltype(old_values)>::value_type;
+      std::vector<T> sum(n_new, sph::zero_value<T>());
+      for (const auto& w : pairs) sum[static_cast<std::size_t>(w.to)] += (w.weight * from.m[w.from]) * old_values[w.from];
+      for (std::size_t j = 0; j < n_new; ++j)
+        if (mass[j] > 0) new_values[j] = sum[j] / mass[j];
+    };
+    (mean(fl), ...);
+  }, Set::fields());
+  double kinetic_before = 0, kinetic_after = 0;
+  for (std::size_t a = 0; a < from.size(); ++a) kinetic_before += 0.5 * from.m[a] * from.v[a].squaredNorm();
+  for (std::size_t j = 0; j < n_new; ++j) {
+    to.m[j] = mass[j];
+    if (mass[j] == 0) continue;
+    to.rho[j] = mass[j] / volume[j];
+    to.e[j] = total_energy[j] / mass[j] - 0.5 * to.v[j].squaredNorm();
+    kinetic_after += 0.5 * to.m[j] * to.v[j].squaredNorm();
+    if (!to.F.empty()) to.F[j] = std::clamp(to.F[j], 0.0, 1.0);  // a mean of values in [0, 1], to round-off
+    if (!to.failed.empty()) to.failed[j] = failed_mass[j] > 0.5 * mass[j];
+  }
+  report.kinetic_to_heat = kinetic_before - kinetic_after;
+  std::vector<std::uint32_t> keep;
+  for (std::size_t j = 0; j < n_new; ++j)
+    if (to.m[j] > 0) keep.push_back(static_cast<std::uint32_t>(j));
+  report.dropped = n_new - keep.size();
+  if (report.dropped > 0) {
+    to.permute(keep);
+    to.resize_storage(keep.size());
+    to.n_real = keep.size();
+  }
+  to.next_id = std::max(to.next_id, from.next_id);
+  for (std::size_t j = 0; j < to.size(); ++j) to.id[j] = to.next_id++;
+}
+
+// Sizes the new set's fields as the old set has them (optional ones present where the old
+// set has them) around the placed positions, smoothing lengths and materials.
+template <int D>
+void prepare_new_set(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
+  using Set = sph::ParticleSet<D>;
   if (from.n_ghost() != 0 || to.n_ghost() != 0) throw std::invalid_argument("coupling::transfer: drop the ghosts first");
   const std::size_t n_new = to.size();
-  // Optional fields follow the old set: present in the new one where present in the old.
   std::apply([&](const auto&... fl) {
     ((fl.optional ? (to.*(fl.member)).assign((from.*(fl.member)).empty() ? 0 : n_new,
                                              sph::zero_value<typename std::remove_reference_t<decltype(to.*(fl.member))>::value_type>())
@@ -55,6 +120,13 @@ TransferReport transfer(const grid::Forest<D>& f, const sph::ParticleSet<D>& fro
      ...);
   }, Set::fields());
   to.n_real = n_new;
+}
+
+template <int D>
+TransferReport transfer(const grid::Forest<D>& f, const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
+  TransferReport report;
+  prepare_new_set(from, to);
+  const std::size_t n_new = to.size();
   const grid::Bins old_bins = grid::bin_points<D>(f, points_of(from));
   const grid::Bins new_bins = grid::bin_points<D>(f, points_of(to));
 
@@ -103,58 +175,95 @@ TransferReport transfer(const grid::Forest<D>& f, const sph::ParticleSet<D>& fro
     target[a] = g;
   }
 
-  const std::size_t groups = members.size();
-  std::vector<double> mass(groups, 0.0), volume(groups, 0.0), total_energy(groups, 0.0), failed_mass(groups, 0.0);
+  // Equal shares of each group.
+  std::vector<Weight> pairs;
   for (std::size_t a = 0; a < from.size(); ++a) {
-    const auto g = static_cast<std::size_t>(target[a]);
-    mass[g] += from.m[a];
-    volume[g] += from.m[a] / from.rho[a];
-    total_energy[g] += from.m[a] * (from.e[a] + 0.5 * from.v[a].squaredNorm());
-    if (!from.failed.empty() && from.failed[a]) failed_mass[g] += from.m[a];
+    const auto& group = members[static_cast<std::size_t>(target[a])];
+    const double share = 1.0 / static_cast<double>(group.size());
+    for (std::uint32_t j : group) pairs.push_back({static_cast<std::uint32_t>(a), static_cast<std::int64_t>(j), share});
   }
-  // Every intensive field: the group's mass-weighted mean, given to each member.
-  std::apply([&](const auto&... fl) {
-    auto mean = [&](const auto& field) {
-      if (field.transfer != sph::Transfer::intensive) return;
-      const auto& old_values = from.*(field.member);
-      auto& new_values = to.*(field.member);
-      if (old_values.empty()) return;
-      using T = typename std::remove_reference_t<decltype(old_values)>::value_type;
-      std::vector<T> sum(groups, sph::zero_value<T>());
-      for (std::size_t a = 0; a < from.size(); ++a) sum[static_cast<std::size_t>(target[a])] += from.m[a] * old_values[a];
-      for (std::size_t j = 0; j < n_new; ++j) {
-        const auto g = static_cast<std::size_t>(group_of[j]);
-        if (mass[g] > 0) new_values[j] = sum[g] / mass[g];
-      }
-    };
-    (mean(fl), ...);
-  }, Set::fields());
-  double kinetic_before = 0, kinetic_after = 0;
-  for (std::size_t a = 0; a < from.size(); ++a) kinetic_before += 0.5 * from.m[a] * from.v[a].squaredNorm();
+  apply_weights<D>(from, to, pairs, report);
+  return report;
+}
+
+// The transfer by overlap: each old particle stands for the cube of its volume m / rho
+// around it, each new one for the cube of side cell[j]; an old particle's amounts go to the
+// new particles of its material in proportion to the overlap of their cubes (to the
+// nearest one of its material where none overlaps). A new particle's mass then matches the
+// volume it stands for (equal shares within a leaf gave 1D masses of m and 2 m on one
+// lattice in a compressed layer, and a pressure noise that ate the shock).
+template <int D>
+TransferReport transfer_by_overlap(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to,
+                                   const std::vector<double>& cell) {
+  TransferReport report;
+  prepare_new_set(from, to);
+  const std::size_t n_new = to.size();
+  if (cell.size() != n_new) throw std::invalid_argument("coupling::transfer_by_overlap: one cell size per new particle");
+  double H = 0;
+  for (double c : cell) H = std::max(H, c);
+  auto coord = [H](double x) { return static_cast<long>(std::floor(x / H)); };
+  auto key = [](const Eigen::Array<long, D, 1>& c) {
+    long k = 0;
+    for (int d = 0; d < D; ++d) k = k * 1000003 + c[d];
+    return k;
+  };
+  std::unordered_map<long, std::vector<std::uint32_t>> sites;
   for (std::size_t j = 0; j < n_new; ++j) {
-    const auto g = static_cast<std::size_t>(group_of[j]);
-    const double share = 1.0 / static_cast<double>(members[g].size());
-    to.m[j] = mass[g] * share;
-    if (to.m[j] == 0) continue;
-    to.rho[j] = mass[g] / volume[g];
-    to.e[j] = total_energy[g] / mass[g] - 0.5 * to.v[j].squaredNorm();
-    kinetic_after += 0.5 * to.m[j] * to.v[j].squaredNorm();
-    if (!to.F.empty()) to.F[j] = std::clamp(to.F[j], 0.0, 1.0);  // a mean of values in [0, 1], to round-off
-    if (!to.failed.empty()) to.failed[j] = failed_mass[g] > 0.5 * mass[g];
+    Eigen::Array<long, D, 1> c;
+    for (int d = 0; d < D; ++d) c[d] = coord(to.x[j][d]);
+    sites[key(c)].push_back(static_cast<std::uint32_t>(j));
   }
-  report.kinetic_to_heat = kinetic_before - kinetic_after;
-  // New particles without mass go; the rest take new ids.
-  std::vector<std::uint32_t> keep;
-  for (std::size_t j = 0; j < n_new; ++j)
-    if (to.m[j] > 0) keep.push_back(static_cast<std::uint32_t>(j));
-  report.dropped = n_new - keep.size();
-  if (report.dropped > 0) {
-    to.permute(keep);
-    to.resize_storage(keep.size());
-    to.n_real = keep.size();
+  std::vector<Weight> pairs, mine;
+  for (std::size_t a = 0; a < from.size(); ++a) {
+    const double half = 0.5 * std::pow(from.m[a] / from.rho[a], 1.0 / D);
+    Eigen::Array<long, D, 1> lo, hi, c;
+    for (int d = 0; d < D; ++d) {
+      lo[d] = coord(from.x[a][d] - half - 0.5 * H);
+      hi[d] = coord(from.x[a][d] + half + 0.5 * H);
+    }
+    mine.clear();
+    double sum = 0;
+    c = lo;
+    for (bool more = true; more;) {
+      const auto it = sites.find(key(c));
+      if (it != sites.end())
+        for (std::uint32_t j : it->second) {
+          if (to.material[j] != from.material[a]) continue;
+          double overlap = 1;
+          for (int d = 0; d < D; ++d)
+            overlap *= std::max(0.0, std::min(from.x[a][d] + half, to.x[j][d] + 0.5 * cell[j]) -
+                                         std::max(from.x[a][d] - half, to.x[j][d] - 0.5 * cell[j]));
+          if (overlap > 0) {
+            mine.push_back({static_cast<std::uint32_t>(a), static_cast<std::int64_t>(j), overlap});
+            sum += overlap;
+          }
+        }
+      more = false;
+      for (int d = 0; d < D; ++d) {  // the next cell of the box, odometer-wise
+        if (++c[d] <= hi[d]) {
+          more = true;
+          break;
+        }
+        c[d] = lo[d];
+      }
+    }
+    if (sum == 0) {  // the nearest new particle of its material
+      ++report.orphans;
+      double best = std::numeric_limits<double>::infinity();
+      std::int64_t j_best = -1;
+      for (std::size_t j = 0; j < n_new; ++j)
+        if (to.material[j] == from.material[a] && (to.x[j] - from.x[a]).squaredNorm() < best) {
+          best = (to.x[j] - from.x[a]).squaredNorm();
+          j_best = static_cast<std::int64_t>(j);
+        }
+      if (j_best < 0) throw std::invalid_argument("coupling::transfer_by_overlap: the new set has no particle of material " +
+                                                  std::to_string(from.material[a]));
+      mine.push_back({static_cast<std::uint32_t>(a), j_best, 1.0});
+      sum = 1.0;
+    }
+    for (auto& w : mine) pairs.push_back({w.from, w.to, w.weight / sum});
   }
-  to.next_id = std::max(to.next_id, from.next_id);
-  for (std::size_t j = 0; j < to.size(); ++j) to.id[j] = to.next_id++;
+  apply_weights<D>(from, to, pairs, report);
   return report;
 }
 

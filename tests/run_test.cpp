@@ -201,3 +201,30 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
   const std::string csv = g.csv(diagnostics::Gauges::Table::pressure_max);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_us,P_0mm");
 }
+
+// Regularised onto the initial lattice every 50 steps (section 6.1.1's mode b), the 1D
+// impact keeps its gauges: peaks within 3 % and arrivals within 0.5 ns of the standard run
+// (measured: 0.9 % and 0.1 ns at d/dx = 20; the standard run's own error against the
+// Lagrangian reference at this resolution is ~4 %), and its total energy to round-off.
+TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
+  const std::vector<std::string> sets = {"resolution.d_over_dx=20", "time.end_us=0.15",
+                                         "output.snapshots=false"};
+  auto regularised = sets;
+  regularised.push_back("resolution.regularise_every=50");
+  const std::string a = test::fresh_dir("regularised_ref"), b = test::fresh_dir("regularised");
+  ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);
+  const auto out = test::run_deck(test::kInertDeck, regularised, b);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
+  const auto ref = diagnostics::read_run_gauges(a), reg = diagnostics::read_run_gauges(b);
+  ASSERT_EQ(ref.names.size(), reg.names.size());
+  for (std::size_t g = 0; g < ref.names.size(); ++g) {
+    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
+    const double p_reg = *std::max_element(reg.P[g].begin(), reg.P[g].end());
+    EXPECT_NEAR(p_reg, p_ref, 0.03 * p_ref) << ref.names[g];
+    EXPECT_NEAR(diagnostics::arrival_time(reg.t, reg.P[g], 1.0), diagnostics::arrival_time(ref.t, ref.P[g], 1.0),
+                0.5e-3)
+        << ref.names[g];
+  }
+  EXPECT_LT(json_number(test::read_file(b + "/summary.json"), "energy"), 1e-11);
+}

@@ -82,6 +82,7 @@ TYPED_TEST(TransferTest, ConservesTotalsAndKeepsBounds) {
   tags[0] = 1;  // leaves of two sizes
   f.adapt(tags);
   auto fresh = lattice<D>(L, D == 1 ? 0.0137 : 0.05);  // another spacing: orphans possible
+  auto by_overlap = fresh;
   const Totals before = totals(old);
   const double kinetic_before = [&] {
     double k = 0;
@@ -110,6 +111,20 @@ TYPED_TEST(TransferTest, ConservesTotalsAndKeepsBounds) {
   EXPECT_NEAR(report.kinetic_to_heat, kinetic_before - kinetic_after, tol * kinetic_before);
   std::printf("transfer %dD: %zu -> %zu particles, %zu orphans, %zu dropped\n", D, old.size(), fresh.size(),
               report.orphans, report.dropped);
+  // The same by overlap of cells.
+  const auto overlap = coupling::transfer_by_overlap<D>(old, by_overlap,
+                                                        std::vector<double>(by_overlap.size(), D == 1 ? 0.0137 : 0.05));
+  const Totals o = totals(by_overlap);
+  EXPECT_NEAR(o.mass0, before.mass0, tol * before.mass0);
+  EXPECT_NEAR(o.mass1, before.mass1, tol * before.mass1);
+  EXPECT_NEAR(o.energy, before.energy, tol * before.energy);
+  EXPECT_NEAR(o.burnt, before.burnt, tol * before.burnt);
+  for (int k = 0; k < D; ++k) EXPECT_NEAR(o.momentum[k], before.momentum[k], tol * before.mass0);
+  for (std::size_t j = 0; j < by_overlap.size(); ++j) {
+    EXPECT_GE(by_overlap.F[j], 0.0);
+    EXPECT_LE(by_overlap.F[j], 1.0);
+  }
+  EXPECT_GE(overlap.kinetic_to_heat, 0.0);
 }
 
 // A uniform state moved onto the lattice it sits on: every value as it was.
@@ -142,6 +157,20 @@ TYPED_TEST(TransferTest, UniformStateOnItsOwnLatticeIsUnchanged) {
     EXPECT_NEAR(fresh.F[j], 0.2, 1e-15);
   }
   EXPECT_NEAR(report.kinetic_to_heat, 0.0, 1e-12);
+  // By overlap: with masses rho dx^D each old cell is a lattice cell, so each new particle
+  // is its old particle.
+  const double dx = D == 1 ? 1.0 / 64 : 1.0 / 32;
+  for (auto& m : old.m) m = 1.7 * std::pow(dx, D);
+  auto same = lattice<D>(1.0, dx);
+  for (auto& m : same.material) m = 1;
+  coupling::transfer_by_overlap<D>(old, same, std::vector<double>(same.size(), dx));
+  ASSERT_EQ(same.size(), old.size());
+  for (std::size_t j = 0; j < same.size(); ++j) {
+    EXPECT_NEAR(same.m[j], old.m[0], 1e-14 * old.m[0]);
+    EXPECT_NEAR(same.rho[j], 1.7, 1e-13);
+    EXPECT_NEAR(same.e[j], 0.3, 1e-13);
+    EXPECT_NEAR(same.v[j][0], 1.5, 1e-13);
+  }
 }
 
 }  // namespace

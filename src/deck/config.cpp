@@ -214,6 +214,7 @@ RunConfig make_config(const deck::Deck& d) {
   c.snapshot_interval = d.number("output.snapshot_interval_us");
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.checkpoint_interval_s = d.number("output.checkpoint_interval_s");
+  c.regularise_every = d.integer("resolution.regularise_every");
   c.threads = static_cast<int>(d.integer("threads"));
   c.sph.tensile.enabled = d.boolean("sph.tensile_correction");
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");

@@ -91,7 +91,8 @@ struct RunConfig {
   bool snapshots = true;
   double snapshot_interval = 0;      // us
   double progress_interval_s = 10;
-  double checkpoint_interval_s = 600;  // wall seconds; 0: only when a signal stops the run
+  double checkpoint_interval_s = 600;
+  long regularise_every = 0;  // steps; 0: never  // wall seconds; 0: only when a signal stops the run
   int threads = 1;
 };
 

@@ -84,6 +84,10 @@ std::vector<KeySpec> make_schema() {
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
                      "solution a); auto: constant in 1D, density in 2D and 3D"));
+  s.push_back(integer("resolution.regularise_every", 0, 0, 1e9,
+                      "steps between regularisations onto a uniform lattice of the initial "
+                      "spacing through the grid (section 6.1.1's mode b; mass, momentum, total "
+                      "energy and m F conserved to round-off); 0: never (standard SPH)"));
   s.push_back({"resolution.h_max_ratio", Type::number, std::nullopt, false, 1.0, 100, false, {},
                "with h following the density: the largest h over the initial h (expanding "
                "material would grow h, and the neighbour search, without bound; unset: 4 in 1D "

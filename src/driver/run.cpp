@@ -19,6 +19,7 @@
 #include "src/driver/estimate.hpp"
 #include "src/driver/interrupt.hpp"
 #include "src/driver/observers.hpp"
+#include "src/driver/regularisation_stage.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/run_directory.hpp"
 #include "src/io/summary.hpp"
@@ -228,6 +229,9 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
     sim.add_observer(&*progress);
   }
   sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
+  if (cfg.regularise_every > 0)
+    sim.add_stage(std::make_unique<UniformRegularisation<D>>(
+        cfg.regularise_every, cfg.scene.dx, cfg.scene.h_over_dx, [&dir](const std::string& l) { dir.log(l); }));
 
   RunOutcome outcome;
   auto fail = [&outcome](std::string why) {

@@ -1,0 +1,98 @@
+// Regularisation onto a uniform lattice (section 6.1.1's mode (b): back to the initial
+// spacing every N steps): a new lattice of the given spacing over the material's extent,
+// each site taking the material of the old particle whose cell (its volume m / rho as a
+// cube) holds it, and the state moved across by the overlap of old and new cells
+// (coupling/transfer.hpp: conservative, bounded).
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+#include "coupling/transfer.hpp"
+#include "particles/particle_set.hpp"
+
+namespace ignis::coupling {
+
+// The lattice sites of `spacing` over p's extent that lie in some old particle's cell, with
+// that particle's material; h = h_over_dx spacing.
+template <int D>
+sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double spacing, double h_over_dx,
+                                         sph::Vec<D>& lo_out) {
+  const std::size_t n = p.n_real;
+  std::vector<double> half(n);
+  double reach = 0;
+  sph::Vec<D> lo = p.x[0], hi = p.x[0];
+  for (std::size_t a = 0; a < n; ++a) {
+    half[a] = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
+    reach = std::max(reach, half[a]);
+    lo = lo.cwiseMin(p.x[a] - sph::Vec<D>::Constant(half[a]));
+    hi = hi.cwiseMax(p.x[a] + sph::Vec<D>::Constant(half[a]));
+  }
+  lo_out = lo;
+  // Old particles hashed by cells of 2 reach: a site's owner is in its cell or the next.
+  const double cell = 2 * reach;
+  auto key = [&](const sph::Vec<D>& x, const Eigen::Array<long, D, 1>& shift) {
+    long k = 0;
+    for (int d = 0; d < D; ++d) k = k * 1000003 + static_cast<long>(std::floor((x[d] - lo[d]) / cell)) + shift[d];
+    return k;
+  };
+  std::unordered_map<long, std::vector<std::uint32_t>> cells;
+  for (std::size_t a = 0; a < n; ++a) cells[key(p.x[a], Eigen::Array<long, D, 1>::Zero())].push_back(static_cast<std::uint32_t>(a));
+  Eigen::Array<long, D, 1> count;
+  long total = 1;
+  for (int d = 0; d < D; ++d) {
+    count[d] = std::max(1L, static_cast<long>(std::ceil((hi[d] - lo[d]) / spacing)));
+    total *= count[d];
+  }
+  sph::ParticleSet<D> q;
+  for (long s = 0; s < total; ++s) {
+    sph::Vec<D> x;
+    long rest = s;
+    for (int d = 0; d < D; ++d) {
+      x[d] = lo[d] + (static_cast<double>(rest % count[d]) + 0.5) * spacing;
+      rest /= count[d];
+    }
+    // The old particle whose cell holds the site, the nearest if several do.
+    long owner = -1;
+    double best = 1e300;
+    for (int m = 0; m < (D == 1 ? 3 : D == 2 ? 9 : 27); ++m) {
+      Eigen::Array<long, D, 1> shift;
+      int r = m;
+      for (int d = 0; d < D; ++d) {
+        shift[d] = r % 3 - 1;
+        r /= 3;
+      }
+      const auto it = cells.find(key(x, shift));
+      if (it == cells.end()) continue;
+      for (std::uint32_t a : it->second) {
+        const sph::Vec<D> dx = x - p.x[a];
+        if (dx.cwiseAbs().maxCoeff() <= half[a] && dx.squaredNorm() < best) {
+          best = dx.squaredNorm();
+          owner = a;
+        }
+      }
+    }
+    if (owner < 0) continue;
+    const std::size_t j = q.size();
+    q.resize_storage(j + 1);
+    q.x[j] = x;
+    q.h[j] = h_over_dx * spacing;
+    q.material[j] = p.material[static_cast<std::size_t>(owner)];
+  }
+  q.n_real = q.size();
+  return q;
+}
+
+// p (real particles only) replaced by the regularised set; returns the transfer's report.
+template <int D>
+TransferReport regularise_uniform(sph::ParticleSet<D>& p, double spacing, double h_over_dx) {
+  p.drop_ghosts();
+  sph::Vec<D> lo;
+  sph::ParticleSet<D> fresh = uniform_lattice_over(p, spacing, h_over_dx, lo);
+  const TransferReport r = transfer_by_overlap<D>(p, fresh, std::vector<double>(fresh.size(), spacing));
+  p = std::move(fresh);
+  return r;
+}
+
+}  // namespace ignis::coupling

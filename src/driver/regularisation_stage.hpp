@@ -1,0 +1,36 @@
+// The stage that regularises the particles onto a uniform lattice of the initial spacing
+// every N steps (resolution.regularise_every; coupling/regularise.hpp), before the step's
+// time step is taken, and logs what each regularisation did.
+#pragma once
+#include <fmt/format.h>
+
+#include <functional>
+#include <string>
+
+#include "coupling/regularise.hpp"
+#include "src/driver/simulation.hpp"
+
+namespace ignis {
+
+template <int D>
+struct UniformRegularisation : Stage<D> {
+  long every;
+  double spacing, h_over_dx;
+  std::function<void(const std::string&)> log;
+
+  UniformRegularisation(long n, double dx, double eta, std::function<void(const std::string&)> l)
+      : every(n), spacing(dx), h_over_dx(eta), log(std::move(l)) {}
+
+  void before_step(Simulation<D>& s) override {
+    if (s.steps() == 0 || s.steps() % every != 0) return;
+    const std::size_t before = s.particles().n_real;
+    const auto r = coupling::regularise_uniform<D>(s.particles(), spacing, h_over_dx);
+    s.reevaluate();
+    log(fmt::format("regularised at step {}, t = {:.6g} us: {} -> {} particles, {:.3e} of kinetic "
+                    "energy to heat, {} orphans, {} dropped",
+                    s.steps(), s.time(), before, s.particles().n_real, r.kinetic_to_heat, r.orphans,
+                    r.dropped));
+  }
+};
+
+}  // namespace ignis
