@@ -1,6 +1,7 @@
 // Helpers shared by the tests that run whole simulations.
 #pragma once
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,8 +14,10 @@
 
 namespace ignis::test {
 
+// A directory of this test process's own (ctest runs each test as a process, several at
+// once: two tests of one suite set up the same fixture side by side).
 inline std::string fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("ignis_" + name);
+  const auto dir = std::filesystem::temp_directory_path() / ("ignis_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir.string();
 }
