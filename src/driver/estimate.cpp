@@ -59,6 +59,8 @@ RunEstimate estimate_scene(const RunConfig& cfg) {
   // and the process itself (its libraries: 19 MB resident for a run of 60 particles).
   e.memory_bytes = 20e6 + all * bytes_per_particle(D, tensors) +
                    e.particles * e.neighbours * bytes_per_entry(D) + 2 * gauge_bytes + e.snapshot_bytes;
+  // A regularisation holds the new particle set and the transfer's weights beside the old.
+  if (cfg.regularise_every > 0) e.memory_bytes += e.particles * (bytes_per_particle(D, tensors) + 64.0);
   e.snapshots = cfg.snapshots ? std::floor(cfg.t_end / cfg.snapshot_interval) + 2 : 0;
   // A checkpoint holds the state, the rates and the lists; gauges are text of ~20 bytes a
   // number in three tables.
