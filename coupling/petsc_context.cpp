@@ -15,6 +15,13 @@ void ensure_petsc() {
   int mpi_ready = 0;
   MPI_Initialized(&mpi_ready);
   if (!mpi_ready) MPI_Init(nullptr, nullptr);
+  // No PETSc signal handlers: ignis's run installs its own SIGINT/SIGTERM handlers (the
+  // checkpoint on interrupt) and owns the process's signals. PETSc 3.18.5's default handler
+  // replaces those of SIGSEGV, SIGBUS and SIGFPE (OpenMPI's; measured by h_field_test's
+  // PetscLeavesTheSignalsAlone; SIGINT and SIGTERM it left alone here). PetscOptionsSetValue
+  // works before PetscInitialize for this purpose.
+  if (PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr) != 0)
+    throw std::runtime_error("PETSc refused the option -no_signal_handler");
   if (PetscInitializeNoArguments() != 0) throw std::runtime_error("PETSc failed to initialise");
   // PETSc first, then MPI if this started it (BUILD-NOTES.md's order).
   static const bool owns_mpi = !mpi_ready;
