@@ -51,7 +51,7 @@ add_library(ignis_grid STATIC grid/forest.cpp)
 target_include_directories(ignis_grid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_grid PUBLIC ignis::p4est MPI::MPI_C)
 
-add_library(ignis_coupling STATIC coupling/petsc_context.cpp)
+add_library(ignis_coupling STATIC coupling/petsc_context.cpp coupling/h_field.cpp)
 target_include_directories(ignis_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_coupling PUBLIC ignis::petsc MPI::MPI_C)
 

@@ -41,6 +41,7 @@ ignis_test(run_test ignis_core)
 ignis_test(reactive_run_test ignis_core)
 ignis_test(flyer_2d_3d_test ignis_core)
 ignis_mpi_test(dependencies_test ignis_grid ignis_coupling)
+ignis_mpi_test(h_field_test ignis_coupling)
 target_compile_definitions(deck_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"
                            IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(run_test PRIVATE IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
