@@ -73,6 +73,17 @@ void validate(const HFieldProblem& p) {
   for (std::size_t f = 0; f < p.face_weight.size(); ++f)
     if (!(p.face_weight[f] >= 0.0) || !std::isfinite(p.face_weight[f]))
       throw std::invalid_argument("face_weight[" + std::to_string(f) + "] must be finite and >= 0");
+  if (!p.h_previous.empty()) {
+    if (p.h_previous.size() != n)
+      throw std::invalid_argument("h_previous: " + std::to_string(p.h_previous.size()) +
+                                  " entries for " + std::to_string(n) + " leaves (volume)");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(p.h_previous[i] > 0.0) || !std::isfinite(p.h_previous[i]))
+        throw std::invalid_argument("h_previous[" + std::to_string(i) +
+                                    "] must be finite and > 0");
+    if (!(p.max_log_change > 0.0) || std::isnan(p.max_log_change))
+      throw std::invalid_argument("max_log_change must be > 0");
+  }
 }
 
 // The QP in the shifted unknown v = u - u*: the bounds become ln h_min - u* <= v <= 0, the
@@ -182,6 +193,15 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
       u_star[i] = std::log(p.h_target[i]);
     }
   }
+  // The bounds on u: [ln h_min, u*], narrowed by the cap to [ln h_prev - d, ln h_prev + d]
+  // where that does not cross them: h_min and the target win over the cap.
+  std::vector<double> u_lower(n, u_min), u_upper(u_star);
+  if (!p.h_previous.empty())
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u_prev = std::log(p.h_previous[i]);
+      u_upper[i] = std::max(u_min, std::min(u_star[i], u_prev + p.max_log_change));
+      u_lower[i] = std::min(u_upper[i], std::max(u_min, u_prev - p.max_log_change));
+    }
   double mean_volume = 0.0;
   for (double v : p.volume) mean_volume += v;
   mean_volume /= static_cast<double>(n);
@@ -223,12 +243,14 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   check(VecDuplicate(b.v, &lo.v), "VecDuplicate");
   check(VecDuplicate(b.v, &hi.v), "VecDuplicate");
   {
-    PetscScalar *bs, *ls;
+    PetscScalar *bs, *ls, *us;
     check(VecGetArray(b.v, &bs), "VecGetArray");
     check(VecGetArray(lo.v, &ls), "VecGetArray");
+    check(VecGetArray(hi.v, &us), "VecGetArray");
     for (std::size_t i = 0; i < n; ++i) {
       bs[i] = 0.0;
-      ls[i] = u_min - u_star[i];
+      ls[i] = u_lower[i] - u_star[i];
+      us[i] = u_upper[i] - u_star[i];
     }
     for (std::size_t k = 0; k < p.faces.size(); ++k) {
       const auto [i, j] = p.faces[k];
@@ -236,11 +258,11 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
       bs[i] += r;
       bs[j] -= r;
     }
+    check(VecRestoreArray(hi.v, &us), "VecRestoreArray");
     check(VecRestoreArray(lo.v, &ls), "VecRestoreArray");
     check(VecRestoreArray(b.v, &bs), "VecRestoreArray");
   }
   ctx.b = b.v;
-  check(VecSet(hi.v, 0.0), "VecSet");
   // The start: the unconstrained minimiser (the Helmholtz filter H v = -b, CG) projected onto
   // the bounds. From v = 0 (every leaf at its target) BNLS's active-set estimate frees leaves
   // a few layers at a time: 56 Newton steps (1.2 s) on the 316 x 316 lattice, against 21
@@ -272,9 +294,9 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
     }();
     KSPDestroy(&filter);
     check(code, "the start's KSP");
-    check(VecPointwiseMin(v.v, v.v, hi.v), "VecPointwiseMin");
-    check(VecPointwiseMax(v.v, v.v, lo.v), "VecPointwiseMax");
   }
+  check(VecPointwiseMin(v.v, v.v, hi.v), "VecPointwiseMin");
+  check(VecPointwiseMax(v.v, v.v, lo.v), "VecPointwiseMax");
   report.start_ksp_iterations = start_iterations;
 
   // BNLS (bounded Newton line search): Newton steps on the variables its active-set estimate
@@ -337,25 +359,27 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   PetscReal f = 0.0;
   check(objective_and_gradient(tao.t, v.v, &f, grad.v, &ctx), "the objective");
   report.u_qp.resize(n);
-  const PetscScalar *x, *gs, *ls;
+  const PetscScalar *x, *gs, *ls, *us;
   check(VecGetArrayRead(v.v, &x), "VecGetArrayRead");
   check(VecGetArrayRead(grad.v, &gs), "VecGetArrayRead");
   check(VecGetArrayRead(lo.v, &ls), "VecGetArrayRead");
+  check(VecGetArrayRead(hi.v, &us), "VecGetArrayRead");
   double pg_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double pg = gs[i];
-    if (x[i] >= 0.0) {
-      report.u_qp[i] = u_star[i];
+    if (x[i] >= us[i]) {
+      report.u_qp[i] = u_upper[i];
       pg = std::max(pg, 0.0);  // at the upper bound only an increase is blocked
     } else if (x[i] <= ls[i]) {
-      report.u_qp[i] = u_min;
+      report.u_qp[i] = u_lower[i];
       pg = std::min(pg, 0.0);
     } else {
-      report.u_qp[i] = std::clamp(x[i] + u_star[i], u_min, u_star[i]);
+      report.u_qp[i] = std::clamp(x[i] + u_star[i], u_lower[i], u_upper[i]);
     }
-    if (ls[i] >= 0.0) pg = 0.0;  // a raised target: the two bounds coincide
+    if (ls[i] >= us[i]) pg = 0.0;  // the two bounds coincide (a raised target, the cap)
     pg_max = std::max(pg_max, std::abs(pg));
   }
+  check(VecRestoreArrayRead(hi.v, &us), "VecRestoreArrayRead");
   check(VecRestoreArrayRead(lo.v, &ls), "VecRestoreArrayRead");
   check(VecRestoreArrayRead(grad.v, &gs), "VecRestoreArrayRead");
   check(VecRestoreArrayRead(v.v, &x), "VecRestoreArrayRead");

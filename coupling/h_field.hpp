@@ -5,7 +5,7 @@
 // In u = ln h, with u* = ln h_target:
 //
 //   minimise  J(u) = (1 / mean V) [ sum_i V_i (u_i - u*_i)^2 + lambda sum_f A_f (u_i - u_j)^2 ]
-//   subject to ln h_min <= u_i <= u*_i,
+//   subject to ln h_min <= u_i <= u*_i  (narrowed by an optional cap on the change, below),
 //
 // a convex bound-constrained quadratic program (the constant factor 1 / mean V changes nothing
 // but makes J's Hessian diagonal O(1), so that one gradient tolerance means the same on any
@@ -32,6 +32,14 @@ struct HFieldProblem {
   std::vector<double> face_weight;
   double lambda = 0.0;  // >= 0: the smoothness weight (units of V / A: a length)
   double g = 1.25;      // > 1: the largest allowed ratio h_j / h_i between face neighbours
+  // Optional (empty: no cap): the previous field per leaf and the cap d > 0 on the change of
+  // ln h from it. The QP's bounds become max(ln h_min, ln h_prev - d) <= u <=
+  // min(u*, ln h_prev + d) where that interval is not empty; where it is, h_min and the target
+  // win (a leaf whose target fell by more than d gets its target: the tags need that
+  // resolution now). The limiting pass may lower u further, below ln h_prev - d: the face
+  // ratio is the hard bound, the cap only on the QP's solution.
+  std::vector<double> h_previous;
+  double max_log_change = 0.1;
 };
 
 struct HFieldOptions {
@@ -66,7 +74,7 @@ struct HFieldResult {
 };
 
 // Throws std::invalid_argument naming the bad input (volume, h_target, h_min, faces,
-// face_weight, lambda, g). A target below h_min cannot be met with h >= h_min: such a target
+// face_weight, lambda, g, h_previous, max_log_change). A target below h_min cannot be met with h >= h_min: such a target
 // is raised to h_min (the finest h allowed is what a leaf asking for finer gets), counted in
 // report.raised_targets. Does not throw if TAO stops unconverged: report.converged says so,
 // and the limiting pass still makes every bound and face ratio hold.

@@ -113,45 +113,84 @@ TEST(HField, PetscLeavesTheSignalsAlone) {
   }
 }
 
+// Without the cap the lower bound ln h_min is never active where the target is above h_min:
+// at a free leaf u is a weighted mean of u* and its neighbours, so no u falls below the
+// smallest target (a discrete maximum principle). The capped cases make lower bounds active.
 TEST(HField, QpMeetsItsOptimalityConditions) {
-  for (double lambda : {0.3, 3.0, 30.0}) {
-    const HFieldProblem p = random_lattice(40, 30, lambda, 7);
-    const HFieldOptions options;
-    const HFieldResult r = solve_h_field_qp(p, options);
-    ASSERT_TRUE(r.report.converged) << r.report.tao_reason_name;
-    const auto& u = r.report.u_qp;
-    const auto grad = objective_gradient(p, u);
-    // TAO stops when the 2-norm of the projected gradient is below gradient_tolerance sqrt(n),
-    // which bounds every component of it; the recomputation here differs from TAO's by the
-    // round-off of sums of O(10) terms of size O(10) (u ~ ln 1e-5), far below 1e-13.
-    const double tol =
-        options.gradient_tolerance * std::sqrt(static_cast<double>(u.size())) + 1e-13;
-    const double u_min = std::log(p.h_min);
-    std::size_t upper = 0, free = 0;
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      const double u_star = std::log(std::max(p.h_target[i], p.h_min));
-      ASSERT_GE(u[i], u_min) << i;
-      ASSERT_LE(u[i], u_star) << i;
-      if (u_star == u_min) continue;  // a raised target: the bounds coincide, any sign holds
-      if (u[i] == u_star) {
-        ++upper;
-        EXPECT_LE(grad[i], tol) << "leaf " << i << " at its upper bound";
-      } else if (u[i] == u_min) {
-        EXPECT_GE(grad[i], -tol) << "leaf " << i << " at its lower bound";
-      } else {
-        ++free;
-        EXPECT_LE(std::abs(grad[i]), tol) << "free leaf " << i;
+  for (bool capped : {false, true})
+    for (double lambda : {0.3, 3.0, 30.0}) {
+      HFieldProblem p = random_lattice(40, 30, lambda, 7);
+      if (capped) {
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        p.h_previous.resize(p.volume.size());
+        for (auto& h : p.h_previous) h = p.h_min * (1.0 + 7.0 * unit(rng));
+        p.max_log_change = 0.1;
       }
+      const HFieldOptions options;
+      const HFieldResult r = solve_h_field_qp(p, options);
+      ASSERT_TRUE(r.report.converged) << r.report.tao_reason_name;
+      const auto& u = r.report.u_qp;
+      const auto grad = objective_gradient(p, u);
+      // TAO stops when the 2-norm of the projected gradient is below gradient_tolerance
+      // sqrt(n), which bounds every component of it; the recomputation here differs from
+      // TAO's by the round-off of sums of O(10) terms of size O(10) (u ~ ln 1e-5), << 1e-13.
+      const double tol =
+          options.gradient_tolerance * std::sqrt(static_cast<double>(u.size())) + 1e-13;
+      const double u_min = std::log(p.h_min);
+      std::size_t upper = 0, lower = 0, free = 0;
+      for (std::size_t i = 0; i < u.size(); ++i) {
+        const double u_star = std::log(std::max(p.h_target[i], p.h_min));
+        double lo = u_min, hi = u_star;  // the header's rule for the cap
+        if (capped) {
+          const double u_prev = std::log(p.h_previous[i]);
+          hi = std::max(u_min, std::min(u_star, u_prev + p.max_log_change));
+          lo = std::min(hi, std::max(u_min, u_prev - p.max_log_change));
+        }
+        ASSERT_GE(u[i], lo) << i;
+        ASSERT_LE(u[i], hi) << i;
+        if (lo == hi) continue;  // the bounds coincide: any sign of the gradient holds
+        if (u[i] == hi) {
+          ++upper;
+          EXPECT_LE(grad[i], tol) << "leaf " << i << " at its upper bound";
+        } else if (u[i] == lo) {
+          ++lower;
+          EXPECT_GE(grad[i], -tol) << "leaf " << i << " at its lower bound";
+        } else {
+          ++free;
+          EXPECT_LE(std::abs(grad[i]), tol) << "free leaf " << i;
+        }
+      }
+      EXPECT_LE(r.report.projected_gradient_max, tol);
+      EXPECT_GT(upper, 0u);
+      EXPECT_GT(free, 0u);
+      if (capped) {
+        EXPECT_GT(lower, 0u);
+      }
+      std::printf("%s lambda %g: %zu at the upper bound, %zu at the lower, %zu free, %zu raised; "
+                  "TAO %d its (%s), %d KSP its, max |PG| %.2e, %.4f s\n",
+                  capped ? "capped" : "uncapped", lambda, upper, lower, free,
+                  r.report.raised_targets, r.report.tao_iterations,
+                  r.report.tao_reason_name.c_str(), r.report.ksp_iterations,
+                  r.report.projected_gradient_max, r.report.qp_seconds);
     }
-    EXPECT_LE(r.report.projected_gradient_max, tol);
-    EXPECT_GT(upper, 0u);
-    EXPECT_GT(free, 0u);
-    std::printf("lambda %g: %zu at the upper bound, %zu free, %zu raised; TAO %d its (%s), "
-                "%d KSP its, max |PG| %.2e, %.4f s\n",
-                lambda, upper, free, r.report.raised_targets, r.report.tao_iterations,
-                r.report.tao_reason_name.c_str(), r.report.ksp_iterations,
-                r.report.projected_gradient_max, r.report.qp_seconds);
-  }
+}
+
+// The cap: coarsening is throttled to a factor exp(d) per solve, refinement is not.
+TEST(HField, CapLimitsCoarseningNotRefinement) {
+  HFieldProblem p;
+  p.volume.assign(6, 1.0);
+  p.h_target = {1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5};
+  p.h_previous = {1e-5, 1e-5, 1e-5, 1e-3, 1e-3, 1e-3};
+  p.max_log_change = 0.1;
+  p.h_min = 1e-6;
+  p.lambda = 0.0;
+  p.g = 100.0;
+  chain(p, 6);
+  const HFieldResult r = solve_h_field(p);
+  ASSERT_TRUE(r.report.converged);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.h[i], 1e-5 * std::exp(0.1), 1e-17) << i;
+  for (std::size_t i = 3; i < 6; ++i) EXPECT_EQ(r.h[i], 1e-5) << i;
 }
 
 TEST(HField, LimitedFieldMeetsEveryBoundAndFaceRatio) {
@@ -278,6 +317,16 @@ TEST(HField, BadInputsThrowNamingTheInput) {
   p = good;
   p.face_weight = {1.0, -1.0, 1.0};
   expect_invalid(p, "face_weight[1]");
+  p = good;
+  p.h_previous = {1e-3, 1e-3};
+  expect_invalid(p, "h_previous");
+  p = good;
+  p.h_previous = {1e-3, 1e-3, 0.0, 1e-3};
+  expect_invalid(p, "h_previous[2]");
+  p = good;
+  p.h_previous.assign(4, 1e-3);
+  p.max_log_change = 0.0;
+  expect_invalid(p, "max_log_change");
 }
 
 TEST(HField, LatticeOfTenToTheFiveLeaves) {
