@@ -54,7 +54,7 @@ target_link_libraries(ignis_grid PUBLIC ignis::p4est MPI::MPI_C)
 # p4est's headers include mpi.h; its C++ bindings would need libmpi_cxx.
 target_compile_definitions(ignis_grid PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
-add_library(ignis_coupling STATIC coupling/petsc_context.cpp)
+add_library(ignis_coupling STATIC coupling/petsc_context.cpp coupling/h_field.cpp)
 target_include_directories(ignis_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_coupling PUBLIC ignis::petsc MPI::MPI_C)
 
