@@ -15,7 +15,8 @@
 namespace ignis::coupling {
 
 // The lattice sites of `spacing` over p's extent that lie in some old particle's cell, with
-// that particle's material; h = h_over_dx spacing.
+// that particle's material; h = h_over_dx spacing. Sites lie at (i + 1/2) spacing from the
+// origin, as the scene's initial lattice does, so symmetry planes through 0 stay cell faces.
 template <int D>
 sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double spacing, double h_over_dx,
                                          sph::Vec<D>& lo_out) {
@@ -29,6 +30,10 @@ sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double sp
     lo = lo.cwiseMin(p.x[a] - sph::Vec<D>::Constant(half[a]));
     hi = hi.cwiseMax(p.x[a] + sph::Vec<D>::Constant(half[a]));
   }
+  // Sites at (i + 1/2) spacing from the origin: a symmetry plane through 0 is a cell face,
+  // never a row of sites (a site on the plane sits on its own mirror image; the 2D half
+  // domain of section 6.1.1 blew up from one at step 870).
+  for (int d = 0; d < D; ++d) lo[d] = std::floor(lo[d] / spacing) * spacing;
   lo_out = lo;
   // Old particles hashed by cells of 2 reach: a site's owner is in its cell or the next.
   const double cell = 2 * reach;
