@@ -203,3 +203,32 @@ TEST(Transfer, OrphansAndDroppedParticlesKeepEachMaterialsMass) {
 }
 
 }  // namespace
+
+#include "coupling/regularise.hpp"
+
+namespace {
+
+// Regularised sites lie at (i + 1/2) spacing from the origin: a symmetry plane through 0 is
+// never a row of sites (a site on the plane is its own mirror image; a 2D half-domain run
+// blew up from one). Mass per material is conserved through it.
+TEST(Transfer, RegularisedSitesStayOffSymmetryPlanes) {
+  auto p = lattice<2>(1.0, 0.04);
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    p.m[a] = 1.6 * 0.04 * 0.04;
+    p.rho[a] = 1.6;
+    p.x[a][1] += 0.3 * 0.04 * std::sin(7.0 * p.x[a][0]);  // a deformed lattice
+  }
+  const Totals before = totals(p);
+  const double spacing = 0.03;
+  coupling::regularise_uniform<2>(p, spacing, 1.5);
+  for (std::size_t j = 0; j < p.size(); ++j)
+    for (int k = 0; k < 2; ++k) {
+      const double cells = p.x[j][k] / spacing - 0.5;
+      EXPECT_NEAR(cells, std::round(cells), 1e-9) << "site " << j << " axis " << k;
+    }
+  const Totals after = totals(p);
+  EXPECT_NEAR(after.mass0, before.mass0, 1e-12 * before.mass0);
+  EXPECT_NEAR(after.mass1, before.mass1, 1e-12 * before.mass1);
+}
+
+}  // namespace
