@@ -18,8 +18,7 @@ namespace ignis::coupling {
 // that particle's material; h = h_over_dx spacing. Sites lie at (i + 1/2) spacing from the
 // origin, as the scene's initial lattice does, so symmetry planes through 0 stay cell faces.
 template <int D>
-sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double spacing, double h_over_dx,
-                                         sph::Vec<D>& lo_out) {
+sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double spacing, double h_over_dx) {
   const std::size_t n = p.n_real;
   std::vector<double> half(n);
   double reach = 0;
@@ -34,7 +33,6 @@ sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double sp
   // never a row of sites (a site on the plane sits on its own mirror image; the 2D half
   // domain of section 6.1.1 blew up from one at step 870).
   for (int d = 0; d < D; ++d) lo[d] = std::floor(lo[d] / spacing) * spacing;
-  lo_out = lo;
   // Old particles hashed by cells of 2 reach: a site's owner is in its cell or the next.
   const double cell = 2 * reach;
   auto key = [&](const sph::Vec<D>& x, const Eigen::Array<long, D, 1>& shift) {
@@ -93,8 +91,7 @@ sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double sp
 template <int D>
 TransferReport regularise_uniform(sph::ParticleSet<D>& p, double spacing, double h_over_dx) {
   p.drop_ghosts();
-  sph::Vec<D> lo;
-  sph::ParticleSet<D> fresh = uniform_lattice_over(p, spacing, h_over_dx, lo);
+  sph::ParticleSet<D> fresh = uniform_lattice_over(p, spacing, h_over_dx);
   const TransferReport r = transfer_by_overlap<D>(p, fresh, std::vector<double>(fresh.size(), spacing));
   p = std::move(fresh);
   return r;

@@ -22,6 +22,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "coupling/points.hpp"
 #include "grid/binning.hpp"
 #include "grid/forest.hpp"
 #include "particles/particle_set.hpp"
@@ -33,14 +34,6 @@ struct TransferReport {
   std::size_t orphans = 0;     // old particles whose leaf held no new particle of their material
   std::size_t dropped = 0;     // new particles removed for want of mass
 };
-
-template <int D>
-std::vector<std::array<double, D>> points_of(const sph::ParticleSet<D>& p) {
-  std::vector<std::array<double, D>> x(p.n_real);
-  for (std::size_t a = 0; a < p.n_real; ++a)
-    for (int k = 0; k < D; ++k) x[a][k] = p.x[a][k];
-  return x;
-}
 
 // One old particle's share for one new particle: `weight` of old particle `from`'s amounts
 // go to new particle `to`; each old particle's weights sum to one.

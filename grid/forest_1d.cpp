@@ -48,21 +48,7 @@ Forest<1>::Forest(const std::array<double, 1>& lo, double tree_size, const std::
   refresh();
 }
 
-template <>
-Forest<1>::~Forest() {}
-template <>
-Forest<1>::Forest(Forest&& o) noexcept
-    : impl_(std::move(o.impl_)), leaves_(std::move(o.leaves_)), faces_(std::move(o.faces_)),
-      min_level_(o.min_level_), max_level_(o.max_level_) {}
-template <>
-Forest<1>& Forest<1>::operator=(Forest&& o) noexcept {
-  impl_ = std::move(o.impl_);
-  leaves_ = std::move(o.leaves_);
-  faces_ = std::move(o.faces_);
-  min_level_ = o.min_level_;
-  max_level_ = o.max_level_;
-  return *this;
-}
+#include "grid/forest_members.hpp"  // NOLINT: inside the namespace, now that Impl is known
 
 template <>
 void Forest<1>::refresh() {
@@ -135,5 +121,7 @@ std::size_t Forest<1>::locate(const std::array<double, 1>& x) const {
                                    [](double v, const Leaf<1>& l) { return v < l.lo[0]; });
   return static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - leaves_.begin() - 1));
 }
+
+template class Forest<1>;
 
 }  // namespace ignis::grid

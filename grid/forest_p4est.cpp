@@ -151,21 +151,7 @@ Forest<kD>::Forest(const std::array<double, kD>& lo, double tree_size, const std
   refresh();
 }
 
-template <>
-Forest<kD>::~Forest() {}
-template <>
-Forest<kD>::Forest(Forest&& o) noexcept
-    : impl_(std::move(o.impl_)), leaves_(std::move(o.leaves_)), faces_(std::move(o.faces_)),
-      min_level_(o.min_level_), max_level_(o.max_level_) {}
-template <>
-Forest<kD>& Forest<kD>::operator=(Forest&& o) noexcept {
-  impl_ = std::move(o.impl_);
-  leaves_ = std::move(o.leaves_);
-  faces_ = std::move(o.faces_);
-  min_level_ = o.min_level_;
-  max_level_ = o.max_level_;
-  return *this;
-}
+#include "grid/forest_members.hpp"  // NOLINT: inside the namespace, now that Impl is known
 
 template <>
 void Forest<kD>::refresh() {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "coupling/points.hpp"
 #include "coupling/tags.hpp"
 
 using namespace ignis;
@@ -44,12 +45,6 @@ Synthetic synthetic_state() {
   return s;
 }
 
-std::vector<std::array<double, 1>> positions(const sph::ParticleSet<1>& p) {
-  std::vector<std::array<double, 1>> x;
-  for (std::size_t a = 0; a < p.n_real; ++a) x.push_back({p.x[a][0]});
-  return x;
-}
-
 TEST(Tags, BandsAreRefinedAndQuietMaterialCoarsened) {
   const Synthetic s = synthetic_state();
   grid::Forest<1> f({0.0}, 8.0, {1}, 3, 12);  // leaves of 1 at the coarsest
@@ -58,7 +53,7 @@ TEST(Tags, BandsAreRefinedAndQuietMaterialCoarsened) {
   // Refine to the finest level the particles allow, adapting as a regulariser would.
   coupling::TagReport r;
   for (int round = 0; round < 12; ++round) {
-    const auto tags = coupling::leaf_tags<1>(f, grid::bin_points<1>(f, positions(s.p)), s.p, s.div_v, set, &r);
+    const auto tags = coupling::leaf_tags<1>(f, grid::bin_points<1>(f, coupling::points_of<1>(s.p)), s.p, s.div_v, set, &r);
     f.adapt(tags);
   }
   // -h div v / c > 0.05 where sech^2 > 0.6: |x - x_s| < 0.66 w; the foremost shocked

@@ -78,30 +78,21 @@ void sleep_briefly() {
   nanosleep(&ts, nullptr);
 }
 
-// `text` to `path` by way of a temporary file in the same directory: written, flushed,
-// synced and closed with every step checked, then renamed into place, so that `path` is
-// either the old file or the whole new one.
-void write_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  auto fail = [&](const std::string& what) {
-    const std::string err = std::strerror(errno);
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("sweep: {} {}: {}", what, tmp, err));
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) fail("cannot create");
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                       std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-  const int saved = errno;
-  if (std::fclose(f) != 0 || !written) {
-    if (!written) errno = saved;
-    fail("cannot write");
+// One look at the children: reaps one that ended, or waits briefly; false when waitpid
+// fails for another reason (no children left, errno says why).
+template <class Reap>
+bool poll_children(Reap&& reap) {
+  int status = 0;
+  const pid_t pid = waitpid(-1, &status, WNOHANG);
+  if (pid > 0) {
+    reap(pid, status);
+    return true;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    throw std::runtime_error(fmt::format("sweep: cannot rename {} to {}: {}", tmp, path, err));
+  if (pid == 0 || errno == EINTR) {
+    sleep_briefly();
+    return true;
   }
+  return false;
 }
 
 std::optional<std::string> read_text(const std::string& path) {
@@ -256,7 +247,7 @@ void write_csv(const std::string& path, const std::string& key, std::vector<Case
                        r.has_reaction && r.L_run_mm >= 0 ? fmt::format("{:.6g}", r.L_run_mm) : "",
                        r.wall_s, r.exit_code == 0 ? "ok" : "failed");
   }
-  write_atomic(path, out);
+  io::write_file_atomically(path, out);
 }
 
 // Fails before any case starts if the deck, the overrides or the key are wrong, or if
@@ -396,7 +387,7 @@ std::unique_ptr<DirectoryLock> claim_directory(const SweepOptions& opt, const io
   if (clear)
     for (const auto& e : fs::directory_iterator(opt.out))
       if (is_sweep_entry(e.path())) fs::remove_all(e.path());
-  write_atomic(opt.out + "/sweep.json", identity.dump());
+  io::write_file_atomically(opt.out + "/sweep.json", identity.dump());
   return lock;
 }
 
@@ -526,15 +517,7 @@ std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& ke
       running[spawn_case(exe, case_argv(opt, key, values[k], dirs[k], exists), log)] = k;
     }
     if (running.empty()) continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      reap(pid, status);
-    } else if (pid == 0 || errno == EINTR) {
-      sleep_briefly();
-    } else {
-      throw std::runtime_error(fmt::format("sweep: waitpid: {}", std::strerror(errno)));
-    }
+    if (!poll_children(reap)) throw std::runtime_error(fmt::format("sweep: waitpid: {}", std::strerror(errno)));
   }
   if (!g_signal) return results;
 
@@ -549,15 +532,7 @@ std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& ke
       for (const auto& [pid, k] : running) kill(pid, SIGKILL);
       killed = true;
     }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      reap(pid, status);
-    } else if (pid == 0 || errno == EINTR) {
-      sleep_briefly();
-    } else {
-      break;  // no children left to wait for
-    }
+    if (!poll_children(reap)) break;  // no children left to wait for
   }
   std::vector<CaseResult> finished;
   for (std::size_t k = 0; k < next; ++k)
@@ -689,7 +664,7 @@ int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, d
     j.set("not_monotonic_at", io::Json(std::move(off)));
     j.set("check_points", static_cast<long>(checks.size()));
     j.set("interrupted", false);
-    write_atomic(opt.out + "/critical.json", j.dump());
+    io::write_file_atomically(opt.out + "/critical.json", j.dump());
     fmt::print("critical {} = {:.4f} (bracket {:.4f} .. {:.4f}, {} runs, criterion {}){}\n", key,
                0.5 * (lo + hi), lo, hi, all.size(), criterion_name(criterion),
                monotonic ? fmt::format(", monotonic over {} checks beside the bracket", checks.size())
@@ -704,7 +679,7 @@ int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, d
       io::Json j = bracket_json(static_cast<long>(all.size()));
       j.set("monotonic", nullptr);
       j.set("interrupted", true);
-      write_atomic(opt.out + "/critical.json", j.dump());
+      io::write_file_atomically(opt.out + "/critical.json", j.dump());
     }
     fmt::print("{}: interrupted (signal {}) after {} runs; {}\n", opt.out, e.signal, all.size(),
                bracketed ? fmt::format("bracket {} .. {} in critical.json", lo, hi)
