@@ -6,9 +6,9 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 #include <vector>
 
+#include "coupling/cell_owner.hpp"
 #include "coupling/transfer.hpp"
 #include "particles/particle_set.hpp"
 
@@ -19,29 +19,17 @@ namespace ignis::coupling {
 // origin, as the scene's initial lattice does, so symmetry planes through 0 stay cell faces.
 template <int D>
 sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double spacing, double h_over_dx) {
-  const std::size_t n = p.n_real;
-  std::vector<double> half(n);
-  double reach = 0;
   sph::Vec<D> lo = p.x[0], hi = p.x[0];
-  for (std::size_t a = 0; a < n; ++a) {
-    half[a] = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
-    reach = std::max(reach, half[a]);
-    lo = lo.cwiseMin(p.x[a] - sph::Vec<D>::Constant(half[a]));
-    hi = hi.cwiseMax(p.x[a] + sph::Vec<D>::Constant(half[a]));
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const double half = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
+    lo = lo.cwiseMin(p.x[a] - sph::Vec<D>::Constant(half));
+    hi = hi.cwiseMax(p.x[a] + sph::Vec<D>::Constant(half));
   }
   // Sites at (i + 1/2) spacing from the origin: a symmetry plane through 0 is a cell face,
   // never a row of sites (a site on the plane sits on its own mirror image; the 2D half
   // domain of section 6.1.1 blew up from one at step 870).
   for (int d = 0; d < D; ++d) lo[d] = std::floor(lo[d] / spacing) * spacing;
-  // Old particles hashed by cells of 2 reach: a site's owner is in its cell or the next.
-  const double cell = 2 * reach;
-  auto key = [&](const sph::Vec<D>& x, const Eigen::Array<long, D, 1>& shift) {
-    long k = 0;
-    for (int d = 0; d < D; ++d) k = k * 1000003 + static_cast<long>(std::floor((x[d] - lo[d]) / cell)) + shift[d];
-    return k;
-  };
-  std::unordered_map<long, std::vector<std::uint32_t>> cells;
-  for (std::size_t a = 0; a < n; ++a) cells[key(p.x[a], Eigen::Array<long, D, 1>::Zero())].push_back(static_cast<std::uint32_t>(a));
+  const CellOwner<D> owners(p);
   Eigen::Array<long, D, 1> count;
   long total = 1;
   for (int d = 0; d < D; ++d) {
@@ -56,26 +44,7 @@ sph::ParticleSet<D> uniform_lattice_over(const sph::ParticleSet<D>& p, double sp
       x[d] = lo[d] + (static_cast<double>(rest % count[d]) + 0.5) * spacing;
       rest /= count[d];
     }
-    // The old particle whose cell holds the site, the nearest if several do.
-    long owner = -1;
-    double best = 1e300;
-    for (int m = 0; m < (D == 1 ? 3 : D == 2 ? 9 : 27); ++m) {
-      Eigen::Array<long, D, 1> shift;
-      int r = m;
-      for (int d = 0; d < D; ++d) {
-        shift[d] = r % 3 - 1;
-        r /= 3;
-      }
-      const auto it = cells.find(key(x, shift));
-      if (it == cells.end()) continue;
-      for (std::uint32_t a : it->second) {
-        const sph::Vec<D> dx = x - p.x[a];
-        if (dx.cwiseAbs().maxCoeff() <= half[a] && dx.squaredNorm() < best) {
-          best = dx.squaredNorm();
-          owner = a;
-        }
-      }
-    }
+    const long owner = owners.owner(x);
     if (owner < 0) continue;
     const std::size_t j = q.size();
     q.resize_storage(j + 1);

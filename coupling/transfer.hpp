@@ -19,6 +19,7 @@
 #include <limits>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -44,33 +45,61 @@ struct Weight {
 };
 
 // The new particles' state from the old ones' amounts and the weights (the rules at the top
-// of this file); new particles without mass are removed, the rest take new ids.
+// of this file); new particles without mass are removed, the rest take new ids. A value all
+// of a new particle's sources share is copied exactly, not averaged: a uniform state stays
+// bit for bit what it was (its rest state is recognised as such afterwards).
 template <int D>
 void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, const std::vector<Weight>& pairs,
                    TransferReport& report) {
   using Set = sph::ParticleSet<D>;
   const std::size_t n_new = to.size();
+  constexpr std::int64_t none = -1;
+  std::vector<std::int64_t> first(n_new, none);  // a source of each new particle
   std::vector<double> mass(n_new, 0.0), volume(n_new, 0.0), total_energy(n_new, 0.0), failed_mass(n_new, 0.0);
+  std::vector<std::uint8_t> same_rho(n_new, 1), same_e(n_new, 1);
   for (const auto& w : pairs) {
     const std::size_t a = w.from, j = static_cast<std::size_t>(w.to);
+    if (first[j] == none) first[j] = static_cast<std::int64_t>(a);
+    const auto f = static_cast<std::size_t>(first[j]);
+    same_rho[j] &= from.rho[a] == from.rho[f];
+    same_e[j] &= from.e[a] == from.e[f] && from.v[a] == from.v[f];
     const double m = w.weight * from.m[a];
     mass[j] += m;
     volume[j] += m / from.rho[a];
     total_energy[j] += m * (from.e[a] + 0.5 * from.v[a].squaredNorm());
     if (!from.failed.empty() && from.failed[a]) failed_mass[j] += m;
   }
-  // Every intensive field: the mass-weighted mean over what each new particle received.
+  // Every intensive field: the mass-weighted mean over what each new particle received; the
+  // initial position: the new position less the mean displacement x - x0.
   std::apply([&](const auto&... fl) {
     auto mean = [&](const auto& field) {
-      if (field.transfer != sph::Transfer::intensive) return;
+      const bool lagrangian = field.transfer == sph::Transfer::lagrangian;
+      if (field.transfer != sph::Transfer::intensive && !lagrangian) return;
       const auto& old_values = from.*(field.member);
       auto& new_values = to.*(field.member);
       if (old_values.empty()) return;
       using T = typename std::remove_reference_t<decltype(old_values)>::value_type;
+      auto value = [&](std::size_t a) -> T {
+        if constexpr (std::is_same_v<T, sph::Vec<D>>)
+          if (lagrangian) return from.x[a] - old_values[a];
+        return old_values[a];
+      };
       std::vector<T> sum(n_new, sph::zero_value<T>());
-      for (const auto& w : pairs) sum[static_cast<std::size_t>(w.to)] += (w.weight * from.m[w.from]) * old_values[w.from];
-      for (std::size_t j = 0; j < n_new; ++j)
-        if (mass[j] > 0) new_values[j] = sum[j] / mass[j];
+      std::vector<std::uint8_t> same(n_new, 1);
+      for (const auto& w : pairs) {
+        const auto j = static_cast<std::size_t>(w.to);
+        const T va = value(w.from);
+        same[j] &= va == value(static_cast<std::size_t>(first[j]));
+        sum[j] += (w.weight * from.m[w.from]) * va;
+      }
+      for (std::size_t j = 0; j < n_new; ++j) {
+        if (mass[j] == 0) continue;
+        const T mean_value = same[j] ? value(static_cast<std::size_t>(first[j])) : T(sum[j] / mass[j]);
+        if constexpr (std::is_same_v<T, sph::Vec<D>>)
+          new_values[j] = lagrangian ? T(to.x[j] - mean_value) : mean_value;
+        else
+          new_values[j] = mean_value;
+      }
     };
     (mean(fl), ...);
   }, Set::fields());
@@ -79,8 +108,9 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
   for (std::size_t j = 0; j < n_new; ++j) {
     to.m[j] = mass[j];
     if (mass[j] == 0) continue;
-    to.rho[j] = mass[j] / volume[j];
-    to.e[j] = total_energy[j] / mass[j] - 0.5 * to.v[j].squaredNorm();
+    const auto f = static_cast<std::size_t>(first[j]);
+    to.rho[j] = same_rho[j] ? from.rho[f] : mass[j] / volume[j];
+    to.e[j] = same_e[j] ? from.e[f] : total_energy[j] / mass[j] - 0.5 * to.v[j].squaredNorm();
     kinetic_after += 0.5 * to.m[j] * to.v[j].squaredNorm();
     if (!to.F.empty()) to.F[j] = std::clamp(to.F[j], 0.0, 1.0);  // a mean of values in [0, 1], to round-off
     if (!to.failed.empty()) to.failed[j] = failed_mass[j] > 0.5 * mass[j];

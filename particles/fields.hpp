@@ -43,6 +43,7 @@ enum class Transfer {
   placed,     // set by the new particle set itself (position, smoothing length)
   extensive,  // a share of the old particles' amounts (mass)
   intensive,  // the mass-weighted mean of the old particles' values (v, e, F, S, ...)
+  lagrangian, // a point's initial position: the new position less the mean displacement
   label,      // taken from the old particle that contributes most (material, failed)
   identity,   // new particles get new ids; a particle kept as it is keeps its own
   derived,    // recomputed from the state afterwards (P, c)

@@ -60,7 +60,7 @@ struct ParticleSet {
         field("burn_fraction", &P::F, G::copy, T::intensive, true),
         field("failed", &P::failed, G::copy, T::label, true),
         field("id", &P::id, G::copy, T::identity),
-        field("initial_position", &P::x0, G::position, T::intensive));
+        field("initial_position", &P::x0, G::position, T::lagrangian));
   }
 
   // Ghosts are appended after the first n_real particles: ghost g = n_real + k copies real
