@@ -65,6 +65,11 @@ struct NeighbourSearch {
   // each particle's place in it.
   std::vector<std::uint32_t> order, rank;
   double h_max = 0;
+  // 1D: the largest h of each block of kBlock1d consecutive particles in x order, so that a
+  // scan skips a block none of whose particles reach it (variable h: a coarse particle's h
+  // would otherwise widen every fine particle's scan).
+  static constexpr std::size_t kBlock1d = 16;
+  std::vector<double> block_h_max;
 };
 
 namespace detail {
@@ -238,6 +243,9 @@ inline void sort_order_1d(const ParticleSet<1>& p, NeighbourSearch<1>& s) {
   for (std::size_t i = 0; i < n; ++i) s.rank[s.order[i]] = static_cast<std::uint32_t>(i);
   s.h_max = 0;
   for (double h : p.h) s.h_max = std::max(s.h_max, h);
+  const std::size_t B = NeighbourSearch<1>::kBlock1d;
+  s.block_h_max.assign((n + B - 1) / B, 0.0);
+  for (std::size_t i = 0; i < n; ++i) s.block_h_max[i / B] = std::max(s.block_h_max[i / B], p.h[s.order[i]]);
 }
 
 // 1D: the neighbours of a, scanning outward from its place in x order, left then right.
@@ -251,9 +259,27 @@ inline std::size_t find_neighbours_1d(const ParticleSet<1>& p, const NeighbourSe
       ++found;
     }
   };
-  const std::size_t i = s.rank[a], n = s.order.size();
-  for (std::size_t j = i; j > 0 && xa - p.x[s.order[j - 1]][0] < reach_max; --j) test(s.order[j - 1]);
-  for (std::size_t j = i + 1; j < n && p.x[s.order[j]][0] - xa < reach_max; ++j) test(s.order[j]);
+  const std::size_t i = s.rank[a], n = s.order.size(), B = NeighbourSearch<1>::kBlock1d;
+  // Outward in x order; a block whose nearest remaining particle is beyond ha + its largest h
+  // holds no neighbour (the others in it are farther still) and is skipped whole.
+  for (std::size_t j = i; j > 0;) {
+    const double gap = xa - p.x[s.order[j - 1]][0];
+    if (gap >= reach_max) break;
+    if (gap >= ha + s.block_h_max[(j - 1) / B]) {
+      j = (j - 1) / B * B;
+      continue;
+    }
+    test(s.order[--j]);
+  }
+  for (std::size_t j = i + 1; j < n;) {
+    const double gap = p.x[s.order[j]][0] - xa;
+    if (gap >= reach_max) break;
+    if (gap >= ha + s.block_h_max[j / B]) {
+      j = (j / B + 1) * B;
+      continue;
+    }
+    test(s.order[j++]);
+  }
   return found;
 }
 
