@@ -80,7 +80,7 @@ add_library(ignis_core STATIC
   src/diagnostics/gauges.cpp
   src/diagnostics/compare.cpp)
 target_include_directories(ignis_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ignis_core PUBLIC ignis_materials ignis_particles ignis_grid
+target_link_libraries(ignis_core PUBLIC ignis_materials ignis_particles ignis_grid ignis_coupling
   toml11::toml11 fmt::fmt ignis::hdf5 MPI::MPI_C)
 
 add_executable(ignis src/main.cpp)

@@ -62,5 +62,5 @@ target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>
                            IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_test ignis)
 ignis_mpi_test(grid_test ignis_grid)
-ignis_mpi_test(tags_test ignis_grid ignis_particles)
+ignis_mpi_test(adaptive_test ignis_grid ignis_particles)
 ignis_mpi_test(transfer_test ignis_grid ignis_particles)

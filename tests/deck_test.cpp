@@ -180,6 +180,32 @@ TEST(Deck, GaugeBeyondThePelletIsRejected) {
   }
 }
 
+// resolution.mode's keys: each refused where the mode has no use for it, the base
+// resolution a power of 2 below the finest, zoning only across a width.
+TEST(Deck, ResolutionModeKeysAreCheckedAgainstTheMode) {
+  auto config_error = [](const std::vector<std::string>& sets) -> std::string {
+    try {
+      ignis::make_config(Deck::parse(kGood, "deck.toml", sets));
+    } catch (const DeckError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  expect_contains(config_error({"resolution.regularise_every=50"}),
+                  "key 'resolution.regularise_every': expected no value with resolution.mode = \"standard\"");
+  expect_contains(config_error({"resolution.mode=uniform", "resolution.base_d_over_dx=5"}),
+                  "key 'resolution.base_d_over_dx': expected no value with resolution.mode = \"uniform\"");
+  expect_contains(config_error({"resolution.mode=ahead", "resolution.base_d_over_dx=3"}),
+                  "key 'resolution.base_d_over_dx': expected resolution.d_over_dx (10) over a power of 2");
+  expect_contains(config_error({"resolution.mode=zoned"}), "key 'resolution.mode': expected a 2D or 3D scene");
+  expect_contains(config_error({"resolution.mode=ahead", "resolution.burn_low=0.5", "resolution.burn_high=0.4"}),
+                  "key 'resolution.burn_high': expected above resolution.burn_low (0.5)");
+  const auto c = ignis::make_config(Deck::parse(kGood, "deck.toml", {"resolution.mode=ahead", "resolution.d_over_dx=80"}));
+  EXPECT_EQ(c.levels, 3);  // unset: d_over_dx / 8
+  EXPECT_EQ(c.regularise_every, 50);
+  EXPECT_EQ(config_error({"resolution.mode=ahead", "resolution.base_d_over_dx=5"}), "");
+}
+
 TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {
   const auto dir = std::filesystem::temp_directory_path() / "ignis_deck_test";
   std::filesystem::create_directories(dir);

@@ -210,6 +210,7 @@ TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
   const std::vector<std::string> sets = {"resolution.d_over_dx=20", "time.end_us=0.15",
                                          "output.snapshots=false"};
   auto regularised = sets;
+  regularised.push_back("resolution.mode=uniform");
   regularised.push_back("resolution.regularise_every=50");
   const std::string a = test::fresh_dir("regularised_ref"), b = test::fresh_dir("regularised");
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);

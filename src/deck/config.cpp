@@ -100,6 +100,47 @@ void read_gas(const deck::Deck& d, RunConfig& c) {
   s.dx = c.gas.dx;
 }
 
+// resolution.mode and the keys of its regularisations, each refused where the mode has no
+// use for it.
+void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
+  using R = RunConfig::Resolution;
+  const std::string& mode = d.string("resolution.mode");
+  c.resolution = mode == "uniform" ? R::uniform
+                 : mode == "zoned" ? R::zoned
+                 : mode == "grid"  ? R::grid
+                 : mode == "ahead" ? R::ahead
+                                   : R::standard;
+  const bool repeated = c.resolution == R::uniform || c.resolution == R::grid || c.resolution == R::ahead;
+  const bool zoning = c.resolution == R::zoned || c.resolution == R::grid || c.resolution == R::ahead;
+  auto only_with = [&](const char* key, bool used, const char* modes) {
+    if (d.has(key) && !used)
+      bad(d, key, fmt::format("no value with resolution.mode = \"{}\" (it applies to {})", mode, modes), "a value");
+  };
+  only_with("resolution.regularise_every", repeated, "uniform, grid and ahead");
+  for (const char* key : {"resolution.base_d_over_dx", "resolution.quiet_pressure_GPa",
+                          "resolution.burn_low", "resolution.burn_high"})
+    only_with(key, zoning, "zoned, grid and ahead");
+  c.regularise_every = repeated ? (d.has("resolution.regularise_every") ? d.integer("resolution.regularise_every") : 50) : 0;
+  if (!zoning) return;
+  if (is_gas_scene(c.scene.kind)) bad(d, "resolution.mode", "standard or uniform in a gas scene", "\"" + mode + "\"");
+  if (c.resolution == R::zoned && c.scene.dimension == 1)
+    bad(d, "resolution.mode", "a 2D or 3D scene for \"zoned\" (its zone is across the flyer's width)", "scene.kind = \"flyer_1d\"");
+  const double fine = d.number("resolution.d_over_dx");
+  const double base = d.has("resolution.base_d_over_dx") ? d.number("resolution.base_d_over_dx")
+                                                         : fine / (c.resolution == R::zoned ? 4 : 8);
+  const double ratio = std::log2(fine / base);
+  if (!(ratio >= 1 && std::abs(ratio - std::round(ratio)) < 1e-9 && ratio <= 12))
+    bad(d, "resolution.base_d_over_dx",
+        fmt::format("resolution.d_over_dx ({:g}) over a power of 2 between 2 and 4096", fine), fmt::format("{:g}", base));
+  c.levels = static_cast<int>(std::lround(ratio));
+  auto number_or = [&d](const char* key, double fallback) { return d.has(key) ? d.number(key) : fallback; };
+  c.quiet_pressure = number_or("resolution.quiet_pressure_GPa", 0.1);
+  c.burn_low = number_or("resolution.burn_low", 1e-4);
+  c.burn_high = number_or("resolution.burn_high", 0.99);
+  if (!(c.burn_low < c.burn_high))
+    bad(d, "resolution.burn_high", fmt::format("above resolution.burn_low ({:g})", c.burn_low), fmt::format("{:g}", c.burn_high));
+}
+
 }  // namespace
 
 RunConfig make_config(const deck::Deck& d) {
@@ -214,7 +255,7 @@ RunConfig make_config(const deck::Deck& d) {
   c.snapshot_interval = d.number("output.snapshot_interval_us");
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.checkpoint_interval_s = d.number("output.checkpoint_interval_s");
-  c.regularise_every = d.integer("resolution.regularise_every");
+  read_resolution_mode(d, c);
   c.threads = static_cast<int>(d.integer("threads"));
   c.sph.tensile.enabled = d.boolean("sph.tensile_correction");
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");
@@ -225,7 +266,8 @@ RunConfig make_config(const deck::Deck& d) {
   const std::string& smoothing = d.string("resolution.smoothing_length");
   if (smoothing == "density" || (smoothing == "auto" && (s.dimension > 1 || is_gas_scene(s.kind)))) {
     c.sph.h_eta = s.h_over_dx;
-    const double largest_dx = is_gas_scene(s.kind) ? s.dx * std::max(1.0, c.gas.right_spacing_ratio) : s.dx;
+    const double largest_dx = is_gas_scene(s.kind) ? s.dx * std::max(1.0, c.gas.right_spacing_ratio)
+                                                   : s.dx * std::ldexp(1.0, c.levels);
     const double ratio = d.has("resolution.h_max_ratio") ? d.number("resolution.h_max_ratio")
                          : is_gas_scene(s.kind) && s.dimension == 1 ? 4.0
                                                                     : 2.0;

@@ -92,7 +92,12 @@ struct RunConfig {
   double snapshot_interval = 0;      // us
   double progress_interval_s = 10;
   double checkpoint_interval_s = 600;
-  long regularise_every = 0;  // steps; 0: never  // wall seconds; 0: only when a signal stops the run
+  // section 6.1.1's solutions (resolution.mode)
+  enum class Resolution { standard, uniform, zoned, grid, ahead } resolution = Resolution::standard;
+  long regularise_every = 0;    // steps (uniform, grid, ahead)
+  int levels = 0;               // zoned, grid, ahead: log2(d_over_dx / base_d_over_dx)
+  double quiet_pressure = 0.1;  // GPa
+  double burn_low = 1e-4, burn_high = 0.99;
   int threads = 1;
 };
 

@@ -84,10 +84,29 @@ std::vector<KeySpec> make_schema() {
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
                      "solution a); auto: constant in 1D, density in 2D and 3D"));
-  s.push_back(integer("resolution.regularise_every", 0, 0, 1e9,
-                      "steps between regularisations onto a uniform lattice of the initial "
-                      "spacing through the grid (section 6.1.1's mode b; mass, momentum, total "
-                      "energy and m F conserved to round-off); 0: never (standard SPH)"));
+  s.push_back(choice("resolution.mode", "standard", {"standard", "uniform", "zoned", "grid", "ahead"},
+                     "section 6.1.1's solutions: standard SPH (a: nothing of the grid is built); "
+                     "uniform (b: back onto the initial lattice every N steps); zoned (c: once, "
+                     "a fine zone twice the flyer width across, coarser outside, 2D/3D); grid "
+                     "(d: every N steps, every particle remapped on the forest with PETSc's h "
+                     "field); ahead (e: every N steps, only pristine material ahead of the "
+                     "shock refined and quiet material coarsened; nothing shocked or burning is "
+                     "remapped). zoned, grid and ahead are fine at resolution.d_over_dx and "
+                     "coarse at resolution.base_d_over_dx"));
+  s.push_back({"resolution.regularise_every", Type::integer, std::nullopt, false, 1, 1e9, false, {},
+               "steps between regularisations in the modes uniform, grid and ahead (unset: "
+               "50); mass, momentum, total energy and m F are conserved to round-off"});
+  s.push_back({"resolution.base_d_over_dx", Type::number, std::nullopt, false, 1, 1e6, false, {},
+               "zoned, grid, ahead: the coarsest d/Delta, resolution.d_over_dx over a power of "
+               "2 (unset: resolution.d_over_dx / 8; zoned: / 4)"});
+  s.push_back({"resolution.quiet_pressure_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
+               "grid, ahead: unburnt material below this pressure and not compressing is "
+               "released (quiet: it may be coarsened); unset: 0.1"});
+  s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
+               "grid, ahead: material with F above it is burning (never quiet) until F "
+               "reaches resolution.burn_high; unset: 1e-4"});
+  s.push_back({"resolution.burn_high", Type::number, std::nullopt, false, 0, 1, false, {},
+               "grid, ahead: material with F at or above it is fully burnt (quiet); unset: 0.99"});
   s.push_back({"resolution.h_max_ratio", Type::number, std::nullopt, false, 1.0, 100, false, {},
                "with h following the density: the largest h over the initial h (expanding "
                "material would grow h, and the neighbour search, without bound; unset: 4 in 1D "

@@ -19,6 +19,7 @@
 #include "src/driver/estimate.hpp"
 #include "src/driver/interrupt.hpp"
 #include "src/driver/observers.hpp"
+#include "src/driver/adaptive_stage.hpp"
 #include "src/driver/regularisation_stage.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/run_directory.hpp"
@@ -173,6 +174,36 @@ struct CheckpointObserver : Observer<D> {
 
 const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
 
+// The stage of the deck's resolution.mode (none for standard SPH: nothing of the grid is
+// built), made from the scene at t = 0 (its materials' initial states).
+// Returns the adaptive stage (its forest goes into the snapshots), or null.
+template <int D>
+AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunConfig& cfg,
+                                                std::function<void(const std::string&)> log) {
+  using R = RunConfig::Resolution;
+  if (cfg.resolution == R::standard) return nullptr;
+  if (cfg.resolution == R::uniform) {
+    sim.add_stage(std::make_unique<UniformRegularisation<D>>(cfg.regularise_every, cfg.scene.dx,
+                                                             cfg.scene.h_over_dx, std::move(log)));
+    return nullptr;
+  }
+  coupling::AdaptSettings a;
+  a.fine_spacing = cfg.scene.dx;
+  a.levels = cfg.levels;
+  a.h_over_dx = cfg.scene.h_over_dx;
+  a.per_leaf = static_cast<int>(std::ceil(2.0 * cfg.scene.h_over_dx - 1e-9));
+  a.quiet_pressure = cfg.quiet_pressure;
+  a.F_low = cfg.burn_low;
+  a.F_high = cfg.burn_high;
+  const Zoning z = cfg.resolution == R::zoned ? Zoning::zoned : cfg.resolution == R::grid ? Zoning::grid : Zoning::ahead;
+  auto stage = std::make_unique<AdaptiveRegularisation<D>>(z, cfg.regularise_every, cfg.cfl, a,
+                                                          coupling::pristine_state_of(sim.particles()), std::move(log));
+  stage->zone_half_width = cfg.scene.width;
+  auto* raw = stage.get();
+  sim.add_stage(std::move(stage));
+  return raw;
+}
+
 template <int D>
 RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::string& out_dir,
                      std::FILE* out, const RunOptions& opt) {
@@ -196,6 +227,9 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   PairingObserver<D> pairing;
   std::optional<SnapshotObserver<D>> snaps;
   if (cfg.snapshots) snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end);
+
+  if (auto* adaptive = add_resolution_stage(sim, cfg, [&dir](const std::string& l) { dir.log(l); }); adaptive && snaps)
+    snaps->add_grid(dir.file("grid"), [adaptive](double t) { return adaptive->grid_snapshot(t); });
 
   Totals start;
   double wall_before = 0;
@@ -229,9 +263,6 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
     sim.add_observer(&*progress);
   }
   sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
-  if (cfg.regularise_every > 0)
-    sim.add_stage(std::make_unique<UniformRegularisation<D>>(
-        cfg.regularise_every, cfg.scene.dx, cfg.scene.h_over_dx, [&dir](const std::string& l) { dir.log(l); }));
 
   RunOutcome outcome;
   auto fail = [&outcome](std::string why) {
@@ -283,7 +314,10 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   f.steps = outcome.steps;
   f.t_end_us = sim.time();
   f.particles = p.n_real;
+  f.particles_initial = sim.particles_initial();
+  f.particles_max = std::max(sim.particles_max(), p.n_real);
   f.particles_mean = sim.particles_mean();
+  f.particle_steps = sim.particle_steps();
   f.dimension = D;
   f.threads = cfg.threads;
   f.neighbours_mean = sim.work().neighbours.mean();

@@ -1,0 +1,359 @@
+// Adaptive resolution through the grid (issue 12, section 6.1.1's modes c, d and e): a
+// forest over the particles whose leaves are fine in the bands and coarse elsewhere, and a
+// new particle set in the leaves whose resolution changes, the state moved across by the
+// overlap transfer (coupling/transfer.hpp: mass, momentum, total energy and m F conserved to
+// round-off, F and stress bounded).
+//
+// A leaf of level l holds particles of spacing s_l = s_fine 2^(levels - l), per_leaf of them
+// per side, so a leaf is never smaller than 2 h of its particles. The finest leaves' faces lie
+// on the scene's initial lattice (sites at (i + 1/2) s_fine from the origin), and so do every
+// coarser level's: refining or coarsening material still in its initial state is exact.
+//
+// Each particle is
+// - pristine: still in its material's initial state, to 1e-9 (rho and e; nothing but SPH's
+//   exponentially small precursor has reached it, so remapping it is exact to that);
+// - quiet: fully burnt, pristine and at rest, or inert (unburnt), below a pressure and not
+//   compressing: released;
+// - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
+//   about to strike).
+// The band is every point within `lead` of a seed: as deep as a shock travels until the next
+// regularisation plus a buffer, so the material the shock will reach is refined while it is
+// still pristine. Band leaves are refined to the finest level; every other leaf holds only
+// quiet material and is coarsened (2:1 balanced in between).
+//
+// Which leaves are remapped: all of them (section 6.1.1's mode d, the report's
+// regularisation), or (ignis's mode e) only those whose particles' spacing differs from the
+// leaf's and whose material is all pristine or quiet: no shocked or burning particle is ever
+// remapped.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+#include "coupling/cell_owner.hpp"
+#include "coupling/points.hpp"
+#include "coupling/transfer.hpp"
+#include "grid/binning.hpp"
+#include "grid/forest.hpp"
+#include "particles/particle_set.hpp"
+
+namespace ignis::coupling {
+
+struct AdaptSettings {
+  double fine_spacing = 0;  // mm: the finest particle spacing
+  int levels = 3;           // the coarsest spacing is fine_spacing 2^levels
+  int per_leaf = 4;         // particles per leaf side (a leaf spans at least 2 h)
+  double h_over_dx = 2;
+  double lead = 0;          // mm: the band's reach around the seeds
+  double F_low = 1e-4, F_high = 0.99;  // burning between them; fully burnt above F_high
+  double quiet_pressure = 0.1;         // GPa: released inert material is below it
+  bool remap_all = false;              // mode d; mode e when false
+  // Relative to the initial density and (1 + |e0|) for e; km/s for v: within it a particle is
+  // still in its material's initial state.
+  double pristine_tolerance = 1e-9;
+  double spacing(int level) const { return fine_spacing * std::ldexp(1.0, levels - level); }
+  double tree_size() const { return per_leaf * spacing(0); }
+};
+
+// Each material's initial state (density, specific energy), from the scene at t = 0.
+struct PristineState {
+  std::vector<double> rho, e;
+  template <class A>
+  void archive(A& a) {
+    a & rho & e;
+  }
+};
+
+template <int D>
+PristineState pristine_state_of(const sph::ParticleSet<D>& p) {
+  PristineState s;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const auto k = static_cast<std::size_t>(p.material[a]);
+    if (k >= s.rho.size()) {
+      s.rho.resize(k + 1, -1.0);
+      s.e.resize(k + 1, 0.0);
+    }
+    if (s.rho[k] < 0) {
+      s.rho[k] = p.rho[a];
+      s.e[k] = p.e[a];
+    }
+  }
+  return s;
+}
+
+enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet };
+
+template <int D>
+struct Classified {
+  std::vector<Kind> kind;
+  std::vector<int> level;  // the level of each particle's own spacing (m / rho0)^(1/D)
+  std::size_t seeds = 0;
+};
+
+template <int D>
+Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, const AdaptSettings& s) {
+  Classified<D> c;
+  c.kind.resize(p.n_real);
+  c.level.resize(p.n_real);
+  const bool burning = !p.F.empty();
+  const double tol = s.pristine_tolerance;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const auto k = static_cast<std::size_t>(p.material[a]);
+    // SPH's numerical precursor runs ahead of the shock by 2 h per step, exponentially small
+    // (a velocity of 1e-66 km/s): that much is still the initial state.
+    const bool pristine = std::abs(p.rho[a] - ps.rho[k]) <= tol * ps.rho[k] &&
+                          std::abs(p.e[a] - ps.e[k]) <= tol * (1.0 + std::abs(ps.e[k]));
+    const bool at_rest = p.v[a].squaredNorm() <= tol * tol;
+    const bool burnt = burning && p.F[a] >= s.F_high;
+    const bool inert = !burning || p.F[a] <= s.F_low;
+    if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
+    else if (burnt || (inert && p.P[a] < s.quiet_pressure && p.div_v[a] >= 0.0)) c.kind[a] = Kind::quiet;
+    else c.kind[a] = Kind::seed;
+    c.seeds += c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving;
+    const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
+    c.level[a] = std::clamp(static_cast<int>(std::lround(std::log2(s.spacing(0) / own))), 0, s.levels);
+  }
+  return c;
+}
+
+// Whether a box lies within `lead` of some seed point: the seeds hashed by cells of `lead`.
+template <int D>
+class SeedBand {
+ public:
+  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, double lead) : p_(p), lead_(lead) {
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      if (c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving)
+        cells_[key(cell_of(p.x[a]))].push_back(static_cast<std::uint32_t>(a));
+  }
+
+  bool near(const grid::Leaf<D>& leaf) const {
+    Index lo, hi;
+    for (int d = 0; d < D; ++d) {
+      lo[d] = static_cast<long>(std::floor((leaf.lo[d] - lead_) / lead_));
+      hi[d] = static_cast<long>(std::floor((leaf.lo[d] + leaf.size + lead_) / lead_));
+    }
+    Index c = lo;
+    for (bool more = true; more;) {
+      const auto it = cells_.find(key(c));
+      if (it != cells_.end())
+        for (std::uint32_t a : it->second) {
+          double gap2 = 0;
+          for (int d = 0; d < D; ++d) {
+            const double g = std::max({0.0, leaf.lo[d] - p_.x[a][d], p_.x[a][d] - leaf.lo[d] - leaf.size});
+            gap2 += g * g;
+          }
+          if (gap2 < lead_ * lead_) return true;
+        }
+      more = false;
+      for (int d = 0; d < D; ++d) {
+        if (++c[d] <= hi[d]) {
+          more = true;
+          break;
+        }
+        c[d] = lo[d];
+      }
+    }
+    return false;
+  }
+
+ private:
+  using Index = Eigen::Array<long, D, 1>;
+  Index cell_of(const sph::Vec<D>& x) const {
+    Index c;
+    for (int d = 0; d < D; ++d) c[d] = static_cast<long>(std::floor(x[d] / lead_));
+    return c;
+  }
+  static long key(const Index& c) {
+    long k = 0;
+    for (int d = 0; d < D; ++d) k = k * 1000003 + c[d];
+    return k;
+  }
+  const sph::ParticleSet<D>& p_;
+  double lead_;
+  std::unordered_map<long, std::vector<std::uint32_t>> cells_;
+};
+
+// A forest over p's real particles (whole trees of the coarsest leaf side, aligned on the
+// origin), its leaves refined to the finest level wherever `in_band` says so.
+template <int D>
+grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s,
+                            const std::function<bool(const grid::Leaf<D>&)>& in_band) {
+  const double tree = s.tree_size();
+  std::array<double, D> lo;
+  std::array<int, D> trees;
+  for (int d = 0; d < D; ++d) {
+    double a = p.x[0][d], b = p.x[0][d];
+    for (std::size_t i = 0; i < p.n_real; ++i) {
+      a = std::min(a, p.x[i][d]);
+      b = std::max(b, p.x[i][d]);
+    }
+    lo[d] = std::floor(a / tree) * tree;
+    trees[d] = static_cast<int>(std::floor((b - lo[d]) / tree)) + 1;
+  }
+  grid::Forest<D> f(lo, tree, trees, 0, s.levels);
+  for (int pass = 0; pass < s.levels; ++pass) {
+    std::vector<int> tags(f.size(), 0);
+    bool any = false;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (f.leaf(k).level < s.levels && in_band(f.leaf(k))) {
+        tags[k] = 1;
+        any = true;
+      }
+    if (!any) break;
+    f.adapt(tags);
+  }
+  return f;
+}
+
+struct AdaptReport {
+  TransferReport transfer;
+  std::size_t leaves = 0, band_leaves = 0, remapped_leaves = 0;
+  std::size_t before = 0, after = 0, remapped = 0, created = 0;
+  std::size_t stranded = 0;  // seeds in leaves finer than themselves (mode e cannot refine them)
+  std::size_t crowded = 0;   // probes of remapped cells that fell in a leaf of seeds (mode e)
+};
+
+// The real particles `keep` of p (ghosts dropped), in that order.
+template <int D>
+sph::ParticleSet<D> subset(const sph::ParticleSet<D>& p, const std::vector<std::uint32_t>& keep) {
+  sph::ParticleSet<D> q = p;
+  q.permute(keep);
+  q.resize_storage(keep.size());
+  q.n_real = keep.size();
+  q.origin.clear();
+  q.image.clear();
+  return q;
+}
+
+// Appends b's real particles to a's (same optional fields).
+template <int D>
+void append(sph::ParticleSet<D>& a, const sph::ParticleSet<D>& b) {
+  sph::for_each_field(a, [&b](const auto& f, auto& to) {
+    const auto& from = b.*(f.member);
+    to.insert(to.end(), from.begin(), from.end());
+  });
+  a.n_real = a.size();
+  a.next_id = std::max(a.next_id, b.next_id);
+}
+
+// p's real particles re-zoned on the forest (the rules at the top of this file), the new
+// particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
+// was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
+template <int D>
+AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8_t>& band, sph::ParticleSet<D>& p,
+                          const Classified<D>& c, const AdaptSettings& s, const std::vector<double>& spacing = {}) {
+  AdaptReport r;
+  r.before = p.n_real;
+  r.leaves = f.size();
+  const grid::Bins bins = grid::bin_points<D>(f, points_of(p));
+  // Per leaf: 0 kept, 1 remapped; a leaf may be remapped when all its material is pristine
+  // or quiet (mode d: always).
+  std::vector<std::uint8_t> remap(f.size(), 0), allowed(f.size(), 1);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const int level = f.leaf(k).level;
+    r.band_leaves += band[k];
+    bool mismatch = false;
+    for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
+      const std::uint32_t a = bins.order[i];
+      mismatch = mismatch || c.level[a] != level;
+      allowed[k] = allowed[k] && (s.remap_all || c.kind[a] != Kind::seed);
+      r.stranded += c.kind[a] == Kind::seed && c.level[a] < level;
+    }
+    remap[k] = bins.count(k) > 0 && allowed[k] && (s.remap_all || mismatch);
+  }
+  // A remapped particle's cell may reach into leaves that hold no particle of their own (a
+  // coarse cell over several fine leaves) or only quiet ones: they are remapped with it, or
+  // its material would crowd into its own leaf's sites. Leaves found by sampling the cell at
+  // a quarter of the finest leaf.
+  std::vector<std::uint32_t> todo;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (remap[k]) todo.push_back(static_cast<std::uint32_t>(k));
+  const double probe = 0.25 * s.per_leaf * s.fine_spacing;
+  std::array<double, D> lo_f, hi_f;
+  for (int d = 0; d < D; ++d) {
+    lo_f[d] = f.leaf(0).lo[d];
+    hi_f[d] = f.leaf(0).lo[d];
+  }
+  for (const auto& leaf : f.leaves())
+    for (int d = 0; d < D; ++d) {
+      lo_f[d] = std::min(lo_f[d], leaf.lo[d]);
+      hi_f[d] = std::max(hi_f[d], leaf.lo[d] + leaf.size);
+    }
+  while (!todo.empty()) {
+    const std::uint32_t k = todo.back();
+    todo.pop_back();
+    for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
+      const std::uint32_t a = bins.order[i];
+      const double half = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
+      const long n = std::max(1L, static_cast<long>(std::ceil(2 * half / probe)));
+      long count = 1;
+      for (int d = 0; d < D; ++d) count *= n;
+      for (long q = 0; q < count; ++q) {
+        std::array<double, D> x;
+        bool inside = true;
+        for (long d = 0, rest = q; d < D; ++d, rest /= n) {
+          x[d] = p.x[a][d] - half + (static_cast<double>(rest % n) + 0.5) * (2 * half / static_cast<double>(n));
+          inside = inside && x[d] >= lo_f[d] && x[d] < hi_f[d];
+        }
+        if (!inside) continue;
+        const std::size_t j = f.locate(x);
+        if (remap[j]) continue;
+        if (!allowed[j]) {
+          ++r.crowded;
+          continue;
+        }
+        remap[j] = 1;
+        todo.push_back(static_cast<std::uint32_t>(j));
+      }
+    }
+  }
+  std::vector<std::uint32_t> kept, remapped, remapped_leaves;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    auto& to = remap[k] ? remapped : kept;
+    for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) to.push_back(bins.order[i]);
+    if (remap[k]) remapped_leaves.push_back(static_cast<std::uint32_t>(k));
+  }
+  r.remapped_leaves = remapped_leaves.size();
+  r.remapped = remapped.size();
+  if (remapped.empty()) {
+    r.after = p.n_real;
+    return r;
+  }
+  const sph::ParticleSet<D> old = subset(p, remapped);
+  const CellOwner<D> owners(old);
+  sph::ParticleSet<D> fresh;
+  std::vector<double> cells;
+  for (std::uint32_t k : remapped_leaves) {
+    const auto& leaf = f.leaf(k);
+    const int n = spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(leaf.size / spacing[k])));
+    const double step = leaf.size / n;
+    long sites = 1;
+    for (int d = 0; d < D; ++d) sites *= n;
+    for (long q = 0; q < sites; ++q) {
+      sph::Vec<D> x;
+      for (long d = 0, rest = q; d < D; ++d, rest /= n)
+        x[d] = leaf.lo[d] + (static_cast<double>(rest % n) + 0.5) * step;
+      const long owner = owners.owner(x);
+      if (owner < 0) continue;
+      const std::size_t j = fresh.size();
+      fresh.resize_storage(j + 1);
+      fresh.x[j] = x;
+      fresh.h[j] = s.h_over_dx * step;
+      fresh.material[j] = old.material[static_cast<std::size_t>(owner)];
+      cells.push_back(step);
+    }
+  }
+  fresh.n_real = fresh.size();
+  r.transfer = transfer_by_overlap<D>(old, fresh, cells);
+  r.created = fresh.n_real;
+  p = subset(p, kept);
+  append(p, fresh);
+  r.after = p.n_real;
+  return r;
+}
+
+}  // namespace ignis::coupling

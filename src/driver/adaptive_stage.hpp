@@ -1,0 +1,195 @@
+// The stage of adaptive resolution (coupling/adaptive.hpp): before the first step and every
+// N steps after it, the forest is built over the particles, fine in the bands and coarse
+// elsewhere, and the particles are re-zoned on it. Three of section 6.1.1's modes:
+//   zoned (c): once, before the first step, a fine zone twice the flyer's width across,
+//              coarser outside; never again (variable-mass zoning);
+//   grid  (d): every N steps, every particle remapped with the smoothing length the PETSc
+//              h field gives per leaf (the report's regularisation);
+//   ahead (e): every N steps, only pristine material ahead of the shock refined and quiet
+//              material coarsened; no shocked or burning particle is remapped.
+// The forest is stateless between regularisations (built anew from the particles), so a
+// checkpoint needs nothing of it.
+#pragma once
+#include <fmt/format.h>
+
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/adaptive.hpp"
+#include "coupling/h_field.hpp"
+#include "particles/rates.hpp"
+#include "particles/strength.hpp"
+#include "src/driver/simulation.hpp"
+#include "src/io/snapshot.hpp"
+
+namespace ignis {
+
+enum class Zoning { zoned, grid, ahead };
+
+template <int D>
+struct AdaptiveRegularisation : Stage<D> {
+  Zoning zoning;
+  long every;  // steps between regularisations (zoned: unused)
+  double cfl;
+  coupling::AdaptSettings settings;
+  coupling::PristineState pristine;
+  double zone_half_width = 0;  // zoned: the fine zone's half width across the flight axis
+  std::function<void(const std::string&)> log;
+  // The last regularisation's forest and its per-leaf band and h (for snapshots).
+  std::optional<grid::Forest<D>> forest;
+  std::vector<std::uint8_t> band;
+  std::vector<double> leaf_h;
+  double seconds = 0;  // wall time of all regularisations
+
+  AdaptiveRegularisation(Zoning z, long n, double c, const coupling::AdaptSettings& s,
+                         coupling::PristineState ps, std::function<void(const std::string&)> l)
+      : zoning(z), every(n), cfl(c), settings(s), pristine(std::move(ps)), log(std::move(l)) {
+    settings.remap_all = z != Zoning::ahead;
+  }
+
+  bool due(long step) const {
+    if (step == 0) return true;
+    return zoning != Zoning::zoned && every > 0 && step % every == 0;
+  }
+
+  void before_step(Simulation<D>& sim) override {
+    if (!due(sim.steps())) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto& p = sim.particles();
+    const coupling::Classified<D> c = coupling::classify(p, pristine, settings);
+    const double lead = lead_distance(sim, c);
+    const coupling::SeedBand<D> seeds(p, c, lead);
+    std::function<bool(const grid::Leaf<D>&)> in_band = [&](const grid::Leaf<D>& leaf) {
+      return seeds.near(leaf);
+    };
+    if (zoning == Zoning::zoned)
+      in_band = [this](const grid::Leaf<D>& leaf) {
+        for (int d = 1; d < D; ++d)
+          if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return false;
+        return true;
+      };
+    forest.emplace(coupling::forest_over<D>(p, settings, in_band));
+    band.assign(forest->size(), 0);
+    for (std::size_t k = 0; k < forest->size(); ++k) band[k] = in_band(forest->leaf(k));
+    std::vector<double> spacing;
+    if (zoning == Zoning::grid) spacing = h_field_spacing();
+    leaf_h.resize(forest->size());
+    for (std::size_t k = 0; k < forest->size(); ++k)
+      leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest->leaf(k).size / settings.per_leaf : spacing[k]);
+    const std::uint64_t first_new = p.next_id;
+    const coupling::AdaptReport r = coupling::regularise_on<D>(*forest, band, p, c, settings, spacing);
+    if (r.remapped > 0) {
+      return_stress_to_yield(p, sim.params(), first_new);
+      sim.reevaluate();
+    }
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds += dt;
+    log(fmt::format("zoned at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
+                    "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
+                    "energy to heat, {} orphans, {} dropped, {} seeds coarser than their leaf, {} crowded; {:.3g} s",
+                    sim.steps(), sim.time(), r.leaves, r.band_leaves, lead * 1e3, r.before, r.after,
+                    r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
+                    r.transfer.dropped, r.stranded, r.crowded, dt));
+  }
+
+  // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each
+  // leaf's level, band flag, smoothing length and particle spacing; none before the first.
+  std::optional<io::SnapshotData> grid_snapshot(double t) const {
+    if (!forest) return std::nullopt;
+    const auto& f = *forest;
+    constexpr int corners = 1 << D;
+    // XDMF's node order: counter-clockwise around the lower face, then the upper face.
+    constexpr int order2[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    io::SnapshotData g;
+    g.time = t;
+    g.topology = D == 1 ? "Polyline" : D == 2 ? "Quadrilateral" : "Hexahedron";
+    g.cells = f.size();
+    g.nodes_per_cell = corners;
+    g.n = corners * f.size();
+    std::vector<double> xyz(3 * g.n, 0.0), h(f.size()), spacing(f.size());
+    std::vector<std::int64_t> level(f.size()), in_band(f.size());
+    g.connectivity.resize(g.n);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const auto& leaf = f.leaf(k);
+      for (int c = 0; c < corners; ++c) {
+        const std::size_t node = corners * k + static_cast<std::size_t>(c);
+        int bit[3] = {c & 1, 0, 0};
+        if constexpr (D >= 2) {
+          bit[0] = order2[c % 4][0];
+          bit[1] = order2[c % 4][1];
+          bit[2] = c / 4;
+        }
+        for (int d = 0; d < D; ++d) xyz[3 * node + d] = leaf.lo[d] + bit[d] * leaf.size;
+        g.connectivity[node] = static_cast<std::int64_t>(node);
+      }
+      level[k] = leaf.level;
+      in_band[k] = band[k];
+      h[k] = leaf_h[k];
+      spacing[k] = leaf_h[k] / settings.h_over_dx;
+    }
+    g.vectors.emplace_back("position", std::move(xyz));
+    g.labels.emplace_back("level", std::move(level));
+    g.labels.emplace_back("band", std::move(in_band));
+    g.scalars.emplace_back("smoothing_length", std::move(h));
+    g.scalars.emplace_back("particle_spacing", std::move(spacing));
+    return g;
+  }
+
+ private:
+  // How far the band reaches from the seeds: 1.5 times as far as the fastest seed's signal
+  // (c + |v|) runs in the N steps to the next regularisation (at the last step's dt; before
+  // the first, the CFL bound on it), plus h_fine + h_coarse, the reach between a fine
+  // particle and a coarse one: the coarse particles beside the band see nothing until then.
+  double lead_distance(const Simulation<D>& sim, const coupling::Classified<D>& c) const {
+    const auto& p = sim.particles();
+    double speed = 0, h_min = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      h_min = std::min(h_min, p.h[a]);
+      if (c.kind[a] == coupling::Kind::seed || c.kind[a] == coupling::Kind::pristine_moving)
+        speed = std::max(speed, p.c[a] + p.v[a].norm());
+    }
+    const double dt = sim.dt() > 0 ? sim.dt() : (speed > 0 ? cfl * h_min / speed : 0.0);
+    const double reach = settings.h_over_dx * settings.fine_spacing * (1.0 + std::ldexp(1.0, settings.levels));
+    return 1.5 * static_cast<double>(std::max(every, 1L)) * dt * speed + reach;
+  }
+
+  // Mode d: the particle spacing per leaf from the smoothing-length field, the leaves'
+  // own h (eta times their level's spacing) as targets, face neighbours' h within 1.25.
+  std::vector<double> h_field_spacing() const {
+    coupling::HFieldProblem q;
+    const auto& f = *forest;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      q.volume.push_back(std::pow(f.leaf(k).size, D));
+      q.h_target.push_back(settings.h_over_dx * f.leaf(k).size / settings.per_leaf);
+    }
+    q.h_min = settings.h_over_dx * settings.fine_spacing;
+    for (const auto& face : f.faces()) q.faces.emplace_back(face.low, face.high);
+    q.lambda = settings.tree_size();
+    const coupling::HFieldResult h = coupling::solve_h_field(q);
+    std::vector<double> spacing(f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) spacing[k] = h.h[k] / settings.h_over_dx;
+    return spacing;
+  }
+
+  // A created particle's stress is a mean of stresses inside their yield surfaces; its own
+  // surface (hardened by its own mean plastic strain) may be smaller: returned to it.
+  static void return_stress_to_yield(sph::ParticleSet<D>& p, const sph::SphParams& prm, std::uint64_t first_new) {
+    if (!p.has_strength()) return;
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      if (p.id[a] < first_new) continue;
+      const sph::StrengthParams* str = sph::strength_of(prm, p.material[a]);
+      if (!str) continue;
+      if (!p.failed.empty() && p.failed[a]) {
+        p.S[a].setZero();
+        continue;
+      }
+      sph::radial_return<D>(p.S[a], str->flow_stress(p.eps_p[a]), str->G);
+    }
+  }
+};
+
+}  // namespace ignis

@@ -1,0 +1,280 @@
+// Adaptive resolution through the grid (coupling/adaptive.hpp) on synthetic states whose
+// answers are known: the bands of a 1D state with a shock, a burn zone, burnt material and
+// material at rest; the forest fine in the band, coarse outside and 2:1 graded; mode e's
+// re-zoning exact on pristine material, conservative to round-off elsewhere, never touching
+// a seed; mode d's remap of everything conservative and, on a uniform state at its own
+// lattice, the identity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "coupling/adaptive.hpp"
+
+using namespace ignis;
+
+namespace {
+
+struct Totals {
+  std::array<double, 2> mass{};
+  std::array<double, 3> momentum{};
+  double energy = 0, burnt = 0;
+};
+
+template <int D>
+Totals totals(const sph::ParticleSet<D>& p) {
+  Totals t;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    t.mass[static_cast<std::size_t>(p.material[a])] += p.m[a];
+    for (int k = 0; k < D; ++k) t.momentum[k] += p.m[a] * p.v[a][k];
+    t.energy += p.m[a] * (p.e[a] + 0.5 * p.v[a].squaredNorm());
+    if (!p.F.empty()) t.burnt += p.m[a] * p.F[a];
+  }
+  return t;
+}
+
+template <int D>
+void expect_conserved(const Totals& a, const Totals& b, double scale) {
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(b.mass[k], a.mass[k], 1e-12 * std::max(1.0, a.mass[k])) << "material " << k;
+  for (int k = 0; k < D; ++k) EXPECT_NEAR(b.momentum[k], a.momentum[k], 1e-12 * scale) << "axis " << k;
+  EXPECT_NEAR(b.energy, a.energy, 1e-12 * scale);
+  EXPECT_NEAR(b.burnt, a.burnt, 1e-12 * scale);
+}
+
+// A lattice of spacing dx over the box [lo, hi) (sites at (i + 1/2) dx from the origin, as
+// the scene's), material 0, rho = 1, e = 0, at rest: pristine.
+template <int D>
+sph::ParticleSet<D> lattice(const sph::Vec<D>& lo, const sph::Vec<D>& hi, double dx, double h_over_dx) {
+  sph::ParticleSet<D> p;
+  Eigen::Array<long, D, 1> n, first;
+  long total = 1;
+  for (int k = 0; k < D; ++k) {
+    first[k] = std::lround(lo[k] / dx);
+    n[k] = std::lround((hi[k] - lo[k]) / dx);
+    total *= n[k];
+  }
+  p.resize(static_cast<std::size_t>(total));
+  p.F.assign(p.size(), 0.0);
+  p.n_real = p.size();
+  for (long q = 0; q < total; ++q) {
+    for (long k = 0, rest = q; k < D; ++k, rest /= n[k - 1])
+      p.x[q][k] = (static_cast<double>(first[k] + rest % n[k]) + 0.5) * dx;
+    p.rho[q] = 1.0;
+    p.m[q] = std::pow(dx, D);
+    p.h[q] = h_over_dx * dx;
+  }
+  p.record_initial_positions();
+  return p;
+}
+
+coupling::AdaptSettings settings_1d() {
+  coupling::AdaptSettings s;
+  s.fine_spacing = 1e-3;
+  s.levels = 3;
+  s.per_leaf = 4;  // leaves of 4e-3 at the finest, 3.2e-2 at the coarsest
+  s.h_over_dx = 2;
+  s.lead = 0.1;
+  return s;
+}
+
+// On [0, 8) at the finest spacing 1e-3: fully burnt products below 2 (F = 1, compressed,
+// moving: quiet), shocked and burning material on [2, 5) (F = 0.5, P = 5: seeds), pristine
+// material at rest above 5.
+sph::ParticleSet<1> burning_state() {
+  auto p = lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(8.0), 1e-3, 2.0);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const double x = p.x[a][0];
+    if (x < 5.0) {
+      p.rho[a] = 1.4;
+      p.e[a] = 0.7;
+      p.v[a][0] = 0.3;
+      p.P[a] = 5.0;
+      p.m[a] = 1.4e-3;  // compressed: the spacing is the lattice's
+      p.F[a] = x < 2.0 ? 1.0 : 0.5;
+      p.div_v[a] = x > 4.99 ? -10.0 : 0.0;
+    }
+  }
+  return p;
+}
+
+TEST(Adaptive, ParticlesAreClassifiedByTheirState) {
+  const auto p = burning_state();
+  const auto s = settings_1d();
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  auto kind_at = [&](double x) { return c.kind[static_cast<std::size_t>(x / 1e-3)]; };
+  EXPECT_EQ(kind_at(1.0), coupling::Kind::quiet);  // fully burnt
+  EXPECT_EQ(kind_at(3.0), coupling::Kind::seed);   // burning
+  EXPECT_EQ(kind_at(4.995), coupling::Kind::seed); // the shock
+  EXPECT_EQ(kind_at(6.0), coupling::Kind::pristine_at_rest);
+  EXPECT_EQ(c.seeds, 3000u);
+  EXPECT_EQ(c.level[0], 3);  // the finest spacing's own level
+}
+
+TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {
+  const auto p = burning_state();
+  const auto s = settings_1d();
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  auto level_at = [&f](double x) { return f.leaf(f.locate({x})).level; };
+  EXPECT_EQ(level_at(2.0), 3);
+  EXPECT_EQ(level_at(1.91), 3);   // within 0.1 of the first seed at 2.0005
+  EXPECT_EQ(level_at(5.09), 3);   // within 0.1 ahead of the shock
+  EXPECT_EQ(level_at(1.0), 0);    // burnt, far from the band
+  EXPECT_EQ(level_at(6.0), 0);    // at rest, far ahead
+  EXPECT_LT(level_at(1.75), 3);   // graded 2:1 in between
+  for (const auto& face : f.faces()) EXPECT_LE(std::abs(f.leaf(face.low).level - f.leaf(face.high).level), 1);
+}
+
+// Mode e on the burning state: the seeds stay as they are (their ids, their state), the
+// pristine material ahead is coarsened exactly (rho, e, v, x0 = x bit for bit), the burnt
+// material coarsened conservatively; totals to round-off.
+TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
+  auto p = burning_state();
+  const auto s = settings_1d();
+  const auto before = totals(p);
+  const auto ids_before = p.id;
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  std::vector<std::uint8_t> in_band(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) in_band[k] = band.near(f.leaf(k));
+  const std::uint64_t first_new = p.next_id;
+  const auto r = coupling::regularise_on<1>(f, in_band, p, c, s);
+  EXPECT_GT(r.remapped, 0u);
+  EXPECT_LT(r.after, r.before);
+  EXPECT_EQ(r.stranded, 0u);
+  expect_conserved<1>(before, totals(p), before.energy);
+  std::set<std::uint64_t> seen;
+  std::size_t seeds = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    EXPECT_TRUE(seen.insert(p.id[a]).second) << "id " << p.id[a] << " twice";
+    const double x = p.x[a][0];
+    if (x > 2.0 && x < 5.0) {  // a seed: kept
+      EXPECT_LT(p.id[a], first_new);
+      EXPECT_EQ(p.F[a], 0.5);
+      ++seeds;
+    }
+    if (x > 5.5) {  // pristine, coarsened
+      EXPECT_GE(p.id[a], first_new);
+      EXPECT_EQ(p.rho[a], 1.0);
+      EXPECT_EQ(p.e[a], 0.0);
+      EXPECT_EQ(p.v[a][0], 0.0);
+      EXPECT_EQ(p.x0[a][0], x);
+      EXPECT_NEAR(p.m[a], 8e-3, 1e-13);  // rho0 times the coarsest spacing, to round-off
+      EXPECT_DOUBLE_EQ(p.h[a], 2 * 8e-3);
+    }
+    if (x < 1.5) EXPECT_EQ(p.F[a], 1.0);  // burnt, coarsened: still burnt
+    EXPECT_GE(p.F[a], 0.0);
+    EXPECT_LE(p.F[a], 1.0);
+  }
+  EXPECT_EQ(seeds, 3000u);  // every seed inside (2, 5)
+  // Done again on the result, nothing changes: the zoning is a fixed point.
+  const auto c2 = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band2(p, c2, s.lead);
+  const auto f2 = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band2.near(l); });
+  std::vector<std::uint8_t> in_band2(f2.size());
+  EXPECT_EQ(coupling::regularise_on<1>(f2, in_band2, p, c2, s).remapped, 0u);
+}
+
+// Pristine coarse material beside a moving flyer (a seed) is refined to the finest spacing
+// within the lead, exactly: the new particles sit on the scene's fine lattice with the rest
+// state and their own positions as x0.
+TEST(Adaptive, PristineMaterialIsRefinedExactlyAheadOfAFlyer) {
+  auto s = settings_1d();
+  auto p = lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(2.048), 8e-3, 2.0);  // the coarsest spacing
+  auto flyer = lattice<1>(sph::Vec<1>(-0.05), sph::Vec<1>(0.0), 1e-3, 2.0);
+  for (std::size_t a = 0; a < flyer.n_real; ++a) {
+    flyer.v[a][0] = 2.0;
+    flyer.material[a] = 1;
+  }
+  coupling::append(p, flyer);
+  for (std::size_t a = 0; a < p.n_real; ++a) p.id[a] = a;
+  p.next_id = p.n_real;
+  const auto pristine = coupling::pristine_state_of(p);
+  const auto before = totals(p);
+  const auto c = coupling::classify(p, pristine, s);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  std::vector<std::uint8_t> in_band(f.size());
+  const auto r = coupling::regularise_on<1>(f, in_band, p, c, s);
+  EXPECT_GT(r.after, r.before);
+  expect_conserved<1>(before, totals(p), before.energy);
+  std::size_t fine = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (p.material[a] != 0) continue;
+    const double x = p.x[a][0];
+    EXPECT_EQ(p.rho[a], 1.0);
+    EXPECT_EQ(p.v[a][0], 0.0);
+    EXPECT_EQ(p.x0[a][0], x);
+    if (x < 0.1) {  // within the lead of the flyer: the finest lattice
+      EXPECT_NEAR(std::fmod(x / 1e-3, 1.0), 0.5, 1e-9) << x;
+      EXPECT_NEAR(p.m[a], 1e-3, 1e-14);  // rho0 times the finest spacing, to the overlaps' round-off
+      ++fine;
+    }
+  }
+  EXPECT_EQ(fine, 100u);
+}
+
+// Mode d remaps everything: on a disturbed 2D state every total is conserved to round-off
+// and F stays in [0, 1]; on a uniform state on its own finest lattice the remap is the
+// identity (positions, densities, energies, velocities bit for bit).
+TEST(Adaptive, GridRemapConservesAndIsTheIdentityOnAUniformState) {
+  coupling::AdaptSettings s;
+  s.fine_spacing = 0.01;
+  s.levels = 2;
+  s.per_leaf = 3;
+  s.h_over_dx = 1.5;
+  s.remap_all = true;
+  auto p = lattice<2>(sph::Vec<2>(0.0, 0.0), sph::Vec<2>(1.2, 0.6), 0.01, 1.5);
+  const auto pristine = coupling::pristine_state_of(p);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (p.x[a][0] > 0.4) continue;
+    p.material[a] = p.x[a][1] < 0.3 ? 1 : 0;
+    p.v[a] = sph::Vec<2>(1 + 0.3 * u(rng), 0.2 * u(rng));
+    p.rho[a] *= 1.2 + 0.1 * u(rng);
+    p.x[a] += 0.002 * sph::Vec<2>(u(rng), u(rng));
+    p.e[a] = 0.5 + 0.1 * u(rng);
+    p.F[a] = 0.5 + 0.5 * u(rng);
+    p.P[a] = 3;
+  }
+  const auto before = totals(p);
+  const auto c = coupling::classify(p, pristine, s);
+  const coupling::SeedBand<2> band(p, c, 0.05);
+  const auto f = coupling::forest_over<2>(p, s, [&](const grid::Leaf<2>& l) { return band.near(l); });
+  std::vector<std::uint8_t> in_band(f.size());
+  coupling::regularise_on<2>(f, in_band, p, c, s);
+  expect_conserved<2>(before, totals(p), before.energy);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    EXPECT_GE(p.F[a], 0.0);
+    EXPECT_LE(p.F[a], 1.0);
+  }
+
+  auto q = lattice<2>(sph::Vec<2>(0.0, 0.0), sph::Vec<2>(0.36, 0.36), 0.01, 1.5);
+  for (std::size_t a = 0; a < q.n_real; ++a) {
+    q.v[a] = sph::Vec<2>(0.7, -0.1);
+    q.e[a] = 0.25;
+  }
+  const auto original = q;
+  const auto cq = coupling::classify(q, coupling::pristine_state_of(original), s);
+  const auto fq = coupling::forest_over<2>(q, s, [](const grid::Leaf<2>&) { return true; });  // all finest
+  std::vector<std::uint8_t> all(fq.size(), 1);
+  coupling::regularise_on<2>(fq, all, q, cq, s);
+  ASSERT_EQ(q.n_real, original.n_real);
+  std::vector<std::size_t> by_position(q.n_real);
+  for (std::size_t a = 0; a < q.n_real; ++a) {
+    std::size_t best = 0;
+    for (std::size_t b = 0; b < original.n_real; ++b)
+      if ((original.x[b] - q.x[a]).squaredNorm() < (original.x[best] - q.x[a]).squaredNorm()) best = b;
+    EXPECT_LT((original.x[best] - q.x[a]).norm(), 1e-14);
+    EXPECT_EQ(q.rho[a], original.rho[best]);
+    EXPECT_EQ(q.e[a], original.e[best]);
+    EXPECT_EQ(q.v[a], original.v[best]);
+    EXPECT_NEAR(q.m[a], original.m[best], 1e-15);
+  }
+}
+
+}  // namespace
