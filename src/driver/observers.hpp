@@ -126,9 +126,16 @@ template <int D>
 struct SnapshotObserver : Observer<D> {
   io::SnapshotSeries series;
   double interval, t_end, next = 0, last_written = -1;
+  // The adaptive grid's leaves beside the particles (RUN_DIR/grid), when a stage has one.
+  std::optional<io::SnapshotSeries> grid;
+  std::function<std::optional<io::SnapshotData>(double)> grid_of;
   SnapshotObserver(std::string dir, double interval_us, double t_end_us)
       : series(std::move(dir)), interval(interval_us), t_end(t_end_us) {}
 
+  void add_grid(std::string dir, std::function<std::optional<io::SnapshotData>(double)> source) {
+    grid.emplace(std::move(dir), "grid");
+    grid_of = std::move(source);
+  }
   void started(const Simulation<D>& s) override { due(s); }
   // A step that ends the run leaves its state to finished().
   void stepped(const Simulation<D>& s) override {
@@ -137,7 +144,10 @@ struct SnapshotObserver : Observer<D> {
   void finished(const Simulation<D>& s) override {
     if (s.time() != last_written) write(s);
   }
-  void archive(io::Archive& a) { a & series & next & last_written; }
+  void archive(io::Archive& a) {
+    a & series & next & last_written;
+    if (grid) a & *grid;
+  }
 
  private:
   void due(const Simulation<D>& s) {
@@ -147,6 +157,8 @@ struct SnapshotObserver : Observer<D> {
   }
   void write(const Simulation<D>& s) {
     series.write(io::snapshot_of(s.particles(), s.time()));
+    if (grid)
+      if (auto g = grid_of(s.time())) grid->write(*g);
     last_written = s.time();
   }
 };

@@ -81,6 +81,7 @@ class Simulation {
     }
     scene_.materials.derive(p);
     sph::rest_state_of(p, prm_.materials);
+    particles_initial_ = particles_max_ = p.n_real;
   }
 
   void add_stage(std::unique_ptr<Stage<D>> s) { stages_.push_back(std::move(s)); }
@@ -123,6 +124,8 @@ class Simulation {
       sph::refresh_ghosts(p);
     }
     particle_time_ += dt_ * static_cast<double>(p.n_real);
+    particle_steps_ += static_cast<double>(p.n_real);
+    particles_max_ = std::max(particles_max_, p.n_real);
     for (auto* o : observers_) o->stepped(*this);
   }
 
@@ -143,7 +146,7 @@ class Simulation {
   // clock and the burn's history. Loaded into a simulation built from the same deck, it
   // continues the run bit for bit. The materials, boundaries and settings are the deck's.
   void archive(io::Archive& a) {
-    a & scene_.particles & work_ & t_ & dt_ & dt_first_ & particle_time_ & steps_;
+    a & scene_.particles & work_ & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_max_ & steps_;
     bool burning = reaction_.has_value();
     a & burning;
     if (burning != reaction_.has_value())
@@ -176,6 +179,10 @@ class Simulation {
   double time() const { return t_; }
   double dt() const { return dt_; }
   long steps() const { return steps_; }
+  // The scene's particle count, the largest after any step, the sum over steps.
+  std::size_t particles_initial() const { return particles_initial_; }
+  std::size_t particles_max() const { return particles_max_; }
+  double particle_steps() const { return particle_steps_; }
   // The time mean of the particle count.
   double particles_mean() const {
     return t_ > 0 ? particle_time_ / t_ : static_cast<double>(scene_.particles.n_real);
@@ -224,7 +231,8 @@ class Simulation {
   std::vector<std::unique_ptr<Stage<D>>> stages_;
   std::vector<Observer<D>*> observers_;
   bool started_ = false;
-  double t_ = 0, dt_ = 0, dt_first_ = 0, particle_time_ = 0;
+  double t_ = 0, dt_ = 0, dt_first_ = 0, particle_time_ = 0, particle_steps_ = 0;
+  std::size_t particles_initial_ = 0, particles_max_ = 0;
   long steps_ = 0;
 };
 

@@ -75,13 +75,18 @@ void write_file(const std::string& path, const SnapshotData& s) {
   for (const auto& [field, values] : s.vectors)
     write_dataset(file.get(), dcpl.get(), field, H5T_NATIVE_DOUBLE, values.data(), s.n, 3, path);
   for (const auto& [field, values] : s.labels)
-    write_dataset(file.get(), dcpl.get(), field, H5T_NATIVE_INT64, values.data(), s.n, 1, path);
+    write_dataset(file.get(), dcpl.get(), field, H5T_NATIVE_INT64, values.data(), s.rows(), 1, path);
   for (const auto& [field, values] : s.scalars)
-    write_dataset(file.get(), dcpl.get(), field, H5T_NATIVE_DOUBLE, values.data(), s.n, 1, path);
-  // The point topology's connectivity (0, 1, ..., n-1): meshio's XDMF reader needs it listed.
-  std::vector<std::int64_t> vertices(s.n);
-  std::iota(vertices.begin(), vertices.end(), std::int64_t{0});
-  write_dataset(file.get(), dcpl.get(), "connectivity", H5T_NATIVE_INT64, vertices.data(), s.n, 1, path);
+    write_dataset(file.get(), dcpl.get(), field, H5T_NATIVE_DOUBLE, values.data(), s.rows(), 1, path);
+  if (s.topology.empty()) {
+    // The point topology's connectivity (0, 1, ..., n-1): meshio's XDMF reader needs it listed.
+    std::vector<std::int64_t> vertices(s.n);
+    std::iota(vertices.begin(), vertices.end(), std::int64_t{0});
+    write_dataset(file.get(), dcpl.get(), "connectivity", H5T_NATIVE_INT64, vertices.data(), s.n, 1, path);
+  } else {
+    write_dataset(file.get(), dcpl.get(), "connectivity", H5T_NATIVE_INT64, s.connectivity.data(), s.cells,
+                  static_cast<std::size_t>(s.nodes_per_cell), path);
+  }
   if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0 || !file.close())
     throw OutputError("cannot write " + path + " (close): the disk may be full");
 }
@@ -89,11 +94,12 @@ void write_file(const std::string& path, const SnapshotData& s) {
 }  // namespace
 
 std::size_t snapshot_bytes(const SnapshotData& s) {
-  const std::size_t columns = 3 * s.vectors.size() + s.scalars.size() + s.labels.size() + 1;
-  return 8 * columns * s.n;
+  return 8 * (3 * s.vectors.size() * s.n + (s.scalars.size() + s.labels.size()) * s.rows() +
+              (s.topology.empty() ? s.n : s.connectivity.size()));
 }
 
-SnapshotSeries::SnapshotSeries(std::string directory) : dir_(std::move(directory)) {
+SnapshotSeries::SnapshotSeries(std::string directory, std::string name)
+    : dir_(std::move(directory)), name_(std::move(name)) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw OutputError("cannot create " + dir_ + ": " + ec.message());
@@ -113,7 +119,7 @@ void SnapshotSeries::write(const SnapshotData& s) {
     std::remove(tmp.c_str());
     throw OutputError("cannot rename " + tmp + " to " + path);
   }
-  Entry entry{name, s.time, s.n, {}, {}, {}};
+  Entry entry{name, s.time, s.n, {}, {}, {}, s.topology, s.cells, static_cast<std::uint64_t>(s.nodes_per_cell)};
   for (const auto& v : s.vectors)
     if (v.first != "position") entry.vectors.push_back(v.first);
   for (const auto& v : s.labels) entry.labels.push_back(v.first);
@@ -140,29 +146,32 @@ void SnapshotSeries::archive(Archive& a) {
   if (!entries_.empty()) write_xdmf();
 }
 
-// One XDMF attribute of a snapshot's entry: a dataset of n rows (3 columns for a vector) of
-// 8-byte numbers.
+// One XDMF attribute of a snapshot's entry: a dataset of 8-byte numbers, a row per point
+// (3 columns for a vector), or per cell for a mesh's scalars and labels.
 std::string SnapshotSeries::attribute(const std::string& name, bool vector, const char* number_type,
                                       const Entry& e) {
+  const bool per_cell = !e.topology.empty() && !vector;
   return fmt::format(
-      "<Attribute Name=\"{0}\" AttributeType=\"{1}\" Center=\"Node\"><DataItem "
+      "<Attribute Name=\"{0}\" AttributeType=\"{1}\" Center=\"{6}\"><DataItem "
       "Dimensions=\"{2}{3}\" NumberType=\"{4}\" Precision=\"8\" "
       "Format=\"HDF\">{5}:/{0}</DataItem></Attribute>\n",
-      name, vector ? "Vector" : "Scalar", e.n, vector ? " 3" : "", number_type, e.file);
+      name, vector ? "Vector" : "Scalar", per_cell ? e.cells : e.n, vector ? " 3" : "", number_type, e.file,
+      per_cell ? "Cell" : "Node");
 }
 
 void SnapshotSeries::write_xdmf() const {
   std::string x =
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-      "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      "<Grid Name=\"" + name_ + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& e : entries_) {
     x += fmt::format("<Grid Name=\"{}\" GridType=\"Uniform\">\n<Time Value=\"{:.17g}\"/>\n", e.file,
                      e.time);
+    const bool points = e.topology.empty();
     x += fmt::format(
-        "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{0}\" NodesPerElement=\"1\">"
-        "<DataItem Dimensions=\"{0} 1\" NumberType=\"Int\" Precision=\"8\" "
+        "<Topology TopologyType=\"{2}\" NumberOfElements=\"{0}\" NodesPerElement=\"{3}\">"
+        "<DataItem Dimensions=\"{0} {3}\" NumberType=\"Int\" Precision=\"8\" "
         "Format=\"HDF\">{1}:/connectivity</DataItem></Topology>\n",
-        e.n, e.file);
+        points ? e.n : e.cells, e.file, points ? "Polyvertex" : e.topology, points ? 1 : e.nodes_per_cell);
     x += fmt::format(
         "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{} 3\" NumberType=\"Float\" "
         "Precision=\"8\" Format=\"HDF\">{}:/position</DataItem></Geometry>\n",

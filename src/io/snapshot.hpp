@@ -12,13 +12,21 @@
 namespace ignis::io {
 
 // One snapshot as flat arrays; vectors are padded to 3 components for XDMF. The vector named
-// "position" is the geometry.
+// "position" is the geometry: n points (particles), or the n nodes of a mesh of cells (the
+// grid's leaves), whose scalars and labels are then per cell.
 struct SnapshotData {
   double time = 0;
   std::size_t n = 0;
   std::vector<std::pair<std::string, std::vector<double>>> vectors;  // n x 3 each
   std::vector<std::pair<std::string, std::vector<double>>> scalars;
   std::vector<std::pair<std::string, std::vector<std::int64_t>>> labels;  // material, id, ...
+  // A mesh: its XDMF topology ("Polyline", "Quadrilateral", "Hexahedron"), its cells and
+  // their node indices (nodes_per_cell each); an empty topology means points.
+  std::string topology;
+  std::size_t cells = 0;
+  int nodes_per_cell = 0;
+  std::vector<std::int64_t> connectivity;
+  std::size_t rows() const { return topology.empty() ? n : cells; }  // of scalars and labels
 };
 
 // The bytes of a snapshot's datasets (the file adds about a kilobyte of headers).
@@ -26,7 +34,8 @@ std::size_t snapshot_bytes(const SnapshotData& s);
 
 class SnapshotSeries {
  public:
-  explicit SnapshotSeries(std::string directory);  // RUN_DIR/snapshots
+  // RUN_DIR/snapshots ("particles"), RUN_DIR/grid ("grid"); `name` is the series' in ParaView.
+  explicit SnapshotSeries(std::string directory, std::string name = "particles");
   // Writes NNNN.h5 and rewrites series.xmf, so the series stays valid if the run dies later.
   // Throws OutputError (run_directory.hpp) naming the file.
   void write(const SnapshotData& s);
@@ -40,12 +49,14 @@ class SnapshotSeries {
     double time;
     std::uint64_t n;
     std::vector<std::string> vectors, scalars, labels;
-    void archive(Archive& a) { a & file & time & n & vectors & scalars & labels; }
+    std::string topology;
+    std::uint64_t cells = 0, nodes_per_cell = 0;
+    void archive(Archive& a) { a & file & time & n & vectors & scalars & labels & topology & cells & nodes_per_cell; }
   };
   void write_xdmf() const;
   static std::string attribute(const std::string& name, bool vector, const char* number_type,
                                const Entry& e);
-  std::string dir_;
+  std::string dir_, name_;
   std::vector<Entry> entries_;
 };
 

@@ -65,13 +65,13 @@ Json summary_json(const deck::Deck& deck, const RunFigures& f) {
   s.set("steps", f.steps);
   s.set("t_end_us", f.t_end_us);
   Json parts(Json::Object{});
-  parts.set("initial", f.particles);
+  parts.set("initial", f.particles_initial);
   parts.set("final", f.particles);
-  parts.set("max", f.particles);
+  parts.set("max", f.particles_max);
   parts.set("time_mean", f.particles_mean);
   s.set("particles", std::move(parts));
-  s.set("particle_steps_per_s",
-        f.wall_s > 0 ? static_cast<double>(f.steps) * static_cast<double>(f.particles) / f.wall_s : 0.0);
+  s.set("particle_steps", f.particle_steps);
+  s.set("particle_steps_per_s", f.wall_s > 0 ? f.particle_steps / f.wall_s : 0.0);
   s.set("dimension", static_cast<long>(f.dimension));
   s.set("threads", static_cast<long>(f.threads));
   s.set("neighbours_mean", f.neighbours_mean);

@@ -40,8 +40,9 @@ struct RunFigures {
   double wall_s = 0;
   long steps = 0;
   double t_end_us = 0;
-  std::size_t particles = 0;
+  std::size_t particles = 0, particles_initial = 0, particles_max = 0;
   double particles_mean = 0;
+  double particle_steps = 0;  // the particle count summed over the steps
   int dimension = 1, threads = 1;
   double neighbours_mean = 0;
   double rest_skipped = 0;  // the fraction of particle-evaluations skipped (rest_region.hpp)
