@@ -29,8 +29,7 @@ class CellOwner {
     for (std::uint32_t a : members) cells_[key(p.x[a], Shift::Zero())].push_back(a);
   }
 
-  // The particle whose cube holds x (the nearest of several; a point on a face is held by the
-  // cubes on both sides), or -1.
+  // The particle whose cube (5 % larger) holds x, the nearest of several; or -1.
   long owner(const sph::Vec<D>& x) const {
     long best_a = -1;
     double best = 1e300;
@@ -42,8 +41,10 @@ class CellOwner {
       if (it == cells_.end()) continue;
       for (std::uint32_t a : it->second) {
         const sph::Vec<D> dx = x - p_.x[a];
-        // A coarse site lies on the faces of fine cells: held by both, to round-off.
-        if (dx.cwiseAbs().maxCoeff() <= half_[a] * (1 + 1e-9) && dx.squaredNorm() < best) {
+        // A coarse site lies on the faces of fine cells, and a scene's lattice cell is a box
+        // a few per cent off the cube of its volume (its spacing fitted per axis): 5 % of
+        // slack leaves no gap between the cubes, the nearest one holding a point they share.
+        if (dx.cwiseAbs().maxCoeff() <= half_[a] * 1.05 && dx.squaredNorm() < best) {
           best = dx.squaredNorm();
           best_a = a;
         }
