@@ -165,7 +165,9 @@ TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
       EXPECT_NEAR(p.m[a], 8e-3, 1e-13);  // rho0 times the coarsest spacing, to round-off
       EXPECT_DOUBLE_EQ(p.h[a], 2 * 8e-3);
     }
-    if (x < 1.5) EXPECT_EQ(p.F[a], 1.0);  // burnt, coarsened: still burnt
+    if (x < 1.5) {
+      EXPECT_EQ(p.F[a], 1.0);  // burnt, coarsened: still burnt
+    }
     EXPECT_GE(p.F[a], 0.0);
     EXPECT_LE(p.F[a], 1.0);
   }

@@ -139,16 +139,15 @@ namespace {
 // Bounds: each star state to 1 % (the issue's), L1 0.01, the positions to 0.005 (4 h of
 // this run: the lag of a wave started from a sharp jump, which shrinks with dx - 0.0090,
 // 0.0054, 0.0047, 0.0026 from dx = 0.01 to 0.00125, bench/sod_study.sh).
-TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
-  const std::string dir = ignis::test::fresh_dir("sod_deck");
-  const auto out = run_simulation(
-      deck::Deck::load(std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml",
-                       {"gas.dx=0.00125"}),
-      dir, nullptr);
-  ASSERT_EQ(out.exit_code, 0) << out.exit;
-  const std::string last = dir + "/snapshots/0004.h5";
-  const auto x = ignis::test::read_dataset(last, "position"), rho = ignis::test::read_dataset(last, "density");
-  const auto P = ignis::test::read_dataset(last, "pressure");
+// The figures of a Sod run's snapshot at t = 0.2 against the exact solution.
+struct SodFigures {
+  double l1, p_left, p_right, rho_left, rho_right, shock, contact;  // and their exact values:
+  double p_left_exact, p_right_exact, rho_left_exact, rho_right_exact, shock_exact, contact_exact;
+};
+
+SodFigures sod_figures(const std::string& snapshot) {
+  const auto x = ignis::test::read_dataset(snapshot, "position"), rho = ignis::test::read_dataset(snapshot, "density");
+  const auto P = ignis::test::read_dataset(snapshot, "pressure");
   const RiemannProblem sod = sod_problem();
   const double t = 0.2;
   const auto star_left = sample(sod, 0.5), star_right = sample(sod, 1.2);  // x/t in each
@@ -177,23 +176,76 @@ TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
       if (xa > from && xa < to && r > level) at = xa;
     return at;
   };
-  const double shock = crossing(0.5 * (star_right.rho + 0.125), 0.2, 0.5);
-  const double contact = crossing(0.5 * (star_left.rho + star_right.rho), 0.1, 0.3);
   // The shock from the mass flux across it into gas at rest, the contact at u*.
   const double u_star = star_state(sod).u;
-  const double S = star_right.rho * u_star / (star_right.rho - 0.125) * t, C = u_star * t;
+  return {l1 / n,
+          median(pl),
+          median(pr),
+          median(rl),
+          median(rr),
+          crossing(0.5 * (star_right.rho + 0.125), 0.2, 0.5),
+          crossing(0.5 * (star_left.rho + star_right.rho), 0.1, 0.3),
+          star_left.P,
+          star_right.P,
+          star_left.rho,
+          star_right.rho,
+          star_right.rho * u_star / (star_right.rho - 0.125) * t,
+          u_star * t};
+}
+
+TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
+  const std::string dir = ignis::test::fresh_dir("sod_deck");
+  const auto out = run_simulation(
+      deck::Deck::load(std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml",
+                       {"gas.dx=0.00125"}),
+      dir, nullptr);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const SodFigures f = sod_figures(dir + "/snapshots/0004.h5");
   std::printf("Sod dx = 0.00125: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, "
               "shock %+.4f, contact %+.4f\n",
-              l1 / n, 100 * (median(pl) / star_left.P - 1), 100 * (median(pr) / star_right.P - 1),
-              100 * (median(rl) / star_left.rho - 1), 100 * (median(rr) / star_right.rho - 1),
-              shock - S, contact - C);
-  EXPECT_LT(l1 / n, 0.01);
-  EXPECT_NEAR(median(pl), star_left.P, 0.01 * star_left.P);
-  EXPECT_NEAR(median(pr), star_right.P, 0.01 * star_right.P);
-  EXPECT_NEAR(median(rl), star_left.rho, 0.01 * star_left.rho);
-  EXPECT_NEAR(median(rr), star_right.rho, 0.01 * star_right.rho);
-  EXPECT_NEAR(shock, S, 0.005);
-  EXPECT_NEAR(contact, C, 0.005);
+              f.l1, 100 * (f.p_left / f.p_left_exact - 1), 100 * (f.p_right / f.p_right_exact - 1),
+              100 * (f.rho_left / f.rho_left_exact - 1), 100 * (f.rho_right / f.rho_right_exact - 1),
+              f.shock - f.shock_exact, f.contact - f.contact_exact);
+  EXPECT_LT(f.l1, 0.01);
+  EXPECT_NEAR(f.p_left, f.p_left_exact, 0.01 * f.p_left_exact);
+  EXPECT_NEAR(f.p_right, f.p_right_exact, 0.01 * f.p_right_exact);
+  EXPECT_NEAR(f.rho_left, f.rho_left_exact, 0.01 * f.rho_left_exact);
+  EXPECT_NEAR(f.rho_right, f.rho_right_exact, 0.01 * f.rho_right_exact);
+  EXPECT_NEAR(f.shock, f.shock_exact, 0.005);
+  EXPECT_NEAR(f.contact, f.contact_exact, 0.005);
+}
+
+// Sod's tube of the test above regularised once, mid-run (mode uniform at step 800 of 1373:
+// onto a uniform lattice of the left spacing, the right side's spacing ratio lost), within
+// the same bounds as the unregularised run: each star state to 1 %, L1 0.01, the waves to
+// 0.005; and its L1 within 1.3 times the unregularised run's. Measured when written:
+// L1(rho) 0.0031 against 0.0026; p* +0.38 % / +0.84 %, rho* +0.25 % / +0.76 % (the
+// unregularised run: +0.34 / +0.39, +0.22 / +0.44), the shock -0.0030 and the contact
+// -0.0022 (both as unregularised). The right side's error doubles: its particles now carry
+// the left's spacing, 8 times less mass than they had.
+TEST(SodScene, RegularisedMidRunStaysWithinItsUnregularisedErrorBound) {
+  const std::string deck = std::string(IGNIS_SOURCE_DIR) + "/examples/verification/sod_1d.toml";
+  const std::string a = ignis::test::fresh_dir("sod_plain"), b = ignis::test::fresh_dir("sod_regularised");
+  ASSERT_EQ(run_simulation(deck::Deck::load(deck, {"gas.dx=0.00125"}), a, nullptr).exit_code, 0);
+  const auto out = run_simulation(
+      deck::Deck::load(deck, {"gas.dx=0.00125", "resolution.mode=uniform", "resolution.regularise_every=800"}), b,
+      nullptr);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  ASSERT_NE(ignis::test::read_file(b + "/log.txt").find("regularised at step 800"), std::string::npos);
+  const SodFigures f = sod_figures(a + "/snapshots/0004.h5"), g = sod_figures(b + "/snapshots/0004.h5");
+  std::printf("Sod dx = 0.00125 regularised: L1 %.4f (plain %.4f), p* %+.2f %% / %+.2f %%, rho* %+.2f %% / "
+              "%+.2f %%, shock %+.4f, contact %+.4f\n",
+              g.l1, f.l1, 100 * (g.p_left / g.p_left_exact - 1), 100 * (g.p_right / g.p_right_exact - 1),
+              100 * (g.rho_left / g.rho_left_exact - 1), 100 * (g.rho_right / g.rho_right_exact - 1),
+              g.shock - g.shock_exact, g.contact - g.contact_exact);
+  EXPECT_LT(g.l1, 0.01);
+  EXPECT_LT(g.l1, 1.3 * f.l1);
+  EXPECT_NEAR(g.p_left, g.p_left_exact, 0.01 * g.p_left_exact);
+  EXPECT_NEAR(g.p_right, g.p_right_exact, 0.01 * g.p_right_exact);
+  EXPECT_NEAR(g.rho_left, g.rho_left_exact, 0.01 * g.rho_left_exact);
+  EXPECT_NEAR(g.rho_right, g.rho_right_exact, 0.01 * g.rho_right_exact);
+  EXPECT_NEAR(g.shock, g.shock_exact, 0.005);
+  EXPECT_NEAR(g.contact, g.contact_exact, 0.005);
 }
 
 }  // namespace

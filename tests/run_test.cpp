@@ -206,6 +206,38 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
 // impact keeps its gauges: peaks within 3 % and arrivals within 0.5 ns of the standard run
 // (measured: 0.9 % and 0.1 ns at d/dx = 20; the standard run's own error against the
 // Lagrangian reference at this resolution is ~4 %), and its total energy to round-off.
+// Mode e (resolution.mode = ahead): fine (d/dx = 40) in the band around the flyer and the
+// shock, coarse (d/dx = 5) elsewhere, refining only pristine material ahead of the shock.
+// No shocked particle is remapped, so the gauges are the fine uniform run's to what the
+// coarse particles beyond the band can change: nothing reaches them before they are
+// refined. Measured: peaks within 0.02 %, arrivals equal at the 0.05 ns sampling; allowed
+// 0.5 % and 0.1 ns. Fewer particle-steps (measured 0.81 of the uniform run's at this short
+// time, the band a large part of the 1.5 mm pellet; 0.36 at d/dx = 80 to 0.3 us; allowed
+// 0.9), total energy to round-off.
+TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
+  const std::vector<std::string> sets = {"resolution.d_over_dx=40", "time.end_us=0.15", "output.snapshots=false"};
+  auto ahead = sets;
+  ahead.push_back("resolution.mode=ahead");
+  const std::string a = test::fresh_dir("ahead_ref"), b = test::fresh_dir("ahead");
+  ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);
+  const auto out = test::run_deck(test::kInertDeck, ahead, b);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
+  const auto ref = diagnostics::read_run_gauges(a), reg = diagnostics::read_run_gauges(b);
+  ASSERT_EQ(ref.names.size(), reg.names.size());
+  for (std::size_t g = 0; g < ref.names.size(); ++g) {
+    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
+    const double p_reg = *std::max_element(reg.P[g].begin(), reg.P[g].end());
+    EXPECT_NEAR(p_reg, p_ref, 0.005 * std::max(p_ref, 1.0)) << ref.names[g];
+    EXPECT_NEAR(diagnostics::arrival_time(reg.t, reg.P[g], 1.0), diagnostics::arrival_time(ref.t, ref.P[g], 1.0),
+                0.1e-3)
+        << ref.names[g];
+  }
+  const std::string sa = test::read_file(a + "/summary.json"), sb = test::read_file(b + "/summary.json");
+  EXPECT_LT(json_number(sb, "energy"), 1e-11);
+  EXPECT_LT(json_number(sb, "particle_steps"), 0.9 * json_number(sa, "particle_steps"));
+}
+
 TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
   const std::vector<std::string> sets = {"resolution.d_over_dx=20", "time.end_us=0.15",
                                          "output.snapshots=false"};

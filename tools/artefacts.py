@@ -11,6 +11,9 @@ issue-12 metrics of section 6.1.1.
 - Shell index: the mean |F - F_ref| over cells whose depth lies within 2 h of the shock's
   depth at a regularisation time (times from TEST_DIR/log.txt, the shock's depth on the axis
   from REF_DIR/front.csv) over the mean elsewhere: about 1 means no shells.
+- Burn-rate jumps: the total burn rate d(sum m F)/dt/M of the step after each regularisation
+  over that of the step before (log.txt), beside the mean step-to-step change of the rate
+  between regularisations: a jump well above that change is the remap's.
 - The ledger: each regularisation's kinetic energy turned into heat (log.txt) and the run's
   conservation drift (summary.json).
 """
@@ -93,10 +96,15 @@ def main():
             near |= np.abs(depth - X) <= 2 * h
         if near.any() and (~near).any() and err[~near].mean() > 0:
             shell = float(err[near].mean() / err[~near].mean())
+    jumps = [(int(n), float(b), float(af), float(noise)) for n, b, af, noise in re.findall(
+        r"burn rate across the regularisation at step (\d+): before ([-0-9.e+]+), after ([-0-9.e+]+) "
+        r"\(1/us; the mean step-to-step change before it ([-0-9.e+]+)\)", log)]
     summary = json.load(open(os.path.join(a.test, "summary.json")))
     out = {"test": a.test, "reference": a.ref, "time_us": test["time"], "cell_mm": cell,
            "F_L1": L1, "shell_index": shell, "shock_depths_mm": shock_depths,
            "regularisations": len(regs), "kinetic_to_heat": [k for _, _, k in regs],
+           "burn_rate_jumps": [{"step": n, "before": b, "after": af, "step_change": noise}
+                               for n, b, af, noise in jumps],
            "drift": summary.get("drift"),
            "particles": {"test": int(len(test["mass"])), "reference": int(len(ref["mass"]))}}
     print(f"{a.test} against {a.ref} at t = {test['time']:.4g} us, cells {cell * 1e3:.3g} um:")
@@ -105,6 +113,11 @@ def main():
           f"  ({len(shock_depths)} shock depths: {', '.join(f'{x:.3f}' for x in shock_depths)} mm)")
     print(f"  regularisations             {len(regs)}, kinetic energy to heat each: "
           f"{', '.join(f'{k:.2e}' for _, _, k in regs) if regs else '-'}")
+    if jumps:
+        rel = [abs(af - b) / max(abs(b), 1e-300) for _, b, af, _ in jumps]
+        scale = [noise / max(abs(b), 1e-300) for _, b, _, noise in jumps]
+        print(f"  burn-rate jumps               {len(jumps)}: |after - before| / before median {np.median(rel):.3g}, "
+              f"max {max(rel):.3g}; the step-to-step change between regularisations, median {np.median(scale):.3g}")
     print(f"  drift                       {summary.get('drift')}")
     if a.json:
         with open(a.json, "w") as f:

@@ -23,6 +23,7 @@
 #include "coupling/h_field.hpp"
 #include "particles/rates.hpp"
 #include "particles/strength.hpp"
+#include "src/driver/burn_rate_watch.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/snapshot.hpp"
 
@@ -44,6 +45,7 @@ struct AdaptiveRegularisation : Stage<D> {
   std::vector<std::uint8_t> band;
   std::vector<double> leaf_h;
   double seconds = 0;  // wall time of all regularisations
+  BurnRateWatch<D> burn_rate;
 
   AdaptiveRegularisation(Zoning z, long n, double c, const coupling::AdaptSettings& s,
                          coupling::PristineState ps, std::function<void(const std::string&)> l)
@@ -57,7 +59,9 @@ struct AdaptiveRegularisation : Stage<D> {
   }
 
   void before_step(Simulation<D>& sim) override {
+    burn_rate.sample(sim, log);
     if (!due(sim.steps())) return;
+    burn_rate.regularising(sim.steps());
     const auto t0 = std::chrono::steady_clock::now();
     auto& p = sim.particles();
     const coupling::Classified<D> c = coupling::classify(p, pristine, settings);
@@ -80,6 +84,7 @@ struct AdaptiveRegularisation : Stage<D> {
     leaf_h.resize(forest->size());
     for (std::size_t k = 0; k < forest->size(); ++k)
       leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest->leaf(k).size / settings.per_leaf : spacing[k]);
+    const double t_forest = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::uint64_t first_new = p.next_id;
     const coupling::AdaptReport r = coupling::regularise_on<D>(*forest, band, p, c, settings, spacing);
     if (r.remapped > 0) {
@@ -88,12 +93,13 @@ struct AdaptiveRegularisation : Stage<D> {
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     seconds += dt;
-    log(fmt::format("zoned at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
+    log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
-                    "energy to heat, {} orphans, {} dropped, {} seeds coarser than their leaf, {} crowded; {:.3g} s",
+                    "energy to heat, {} orphans, {} dropped, {} seeds coarser than their leaf, {} crowded; {:.3g} s "
+                    "({:.3g} s classifying, building the forest and, in mode grid, its h field)",
                     sim.steps(), sim.time(), r.leaves, r.band_leaves, lead * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
-                    r.transfer.dropped, r.stranded, r.crowded, dt));
+                    r.transfer.dropped, r.stranded, r.crowded, dt, t_forest));
   }
 
   // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each

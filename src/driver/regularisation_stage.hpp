@@ -8,6 +8,7 @@
 #include <string>
 
 #include "coupling/regularise.hpp"
+#include "src/driver/burn_rate_watch.hpp"
 #include "src/driver/simulation.hpp"
 
 namespace ignis {
@@ -17,12 +18,15 @@ struct UniformRegularisation : Stage<D> {
   long every;
   double spacing, h_over_dx;
   std::function<void(const std::string&)> log;
+  BurnRateWatch<D> burn_rate;
 
   UniformRegularisation(long n, double dx, double eta, std::function<void(const std::string&)> l)
       : every(n), spacing(dx), h_over_dx(eta), log(std::move(l)) {}
 
   void before_step(Simulation<D>& s) override {
+    burn_rate.sample(s, log);
     if (s.steps() == 0 || s.steps() % every != 0) return;
+    burn_rate.regularising(s.steps());
     const std::size_t before = s.particles().n_real;
     const auto r = coupling::regularise_uniform<D>(s.particles(), spacing, h_over_dx);
     s.reevaluate();
