@@ -12,8 +12,8 @@
 // Each particle is
 // - pristine: still in its material's initial state, to 1e-9 (rho and e; nothing but SPH's
 //   exponentially small precursor has reached it, so remapping it is exact to that);
-// - quiet: fully burnt, pristine and at rest, or inert (unburnt), below a pressure and not
-//   compressing: released;
+// - quiet: fully burnt, pristine and at rest, or (where a quiet pressure is set) inert
+//   (unburnt), below that pressure in magnitude and not compressing: released;
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
 //   about to strike).
 // The band is every point within `lead` of a seed: as deep as a shock travels until the next
@@ -23,8 +23,10 @@
 //
 // Which leaves are remapped: all of them (section 6.1.1's mode d, the report's
 // regularisation), or (ignis's mode e) only those whose particles' spacing differs from the
-// leaf's and whose material is all pristine or quiet: no shocked or burning particle is ever
-// remapped.
+// leaf's where every particle may go the leaf's way: refined only if pristine (exact),
+// coarsened only if pristine or quiet. No shocked or burning particle is ever remapped, and
+// released material is never refined again (a released Kapton flyer coarsened and refined
+// as waves crossed it grew a tensile instability at the seam, 1D, 200 um at 1.5 km/s).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -50,7 +52,7 @@ struct AdaptSettings {
   double h_over_dx = 2;
   double lead = 0;          // mm: the band's reach around the seeds
   double F_low = 1e-4, F_high = 0.99;  // burning between them; fully burnt above F_high
-  double quiet_pressure = 0.1;         // GPa: released inert material is below it
+  double quiet_pressure = 0;           // GPa: released inert material is below it in magnitude (0: none is)
   bool remap_all = false;              // mode d; mode e when false
   // Relative to the initial density and (1 + |e0|) for e; km/s for v: within it a particle is
   // still in its material's initial state.
@@ -111,7 +113,7 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     const bool burnt = burning && p.F[a] >= s.F_high;
     const bool inert = !burning || p.F[a] <= s.F_low;
     if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
-    else if (burnt || (inert && p.P[a] < s.quiet_pressure && p.div_v[a] >= 0.0)) c.kind[a] = Kind::quiet;
+    else if (burnt || (inert && std::abs(p.P[a]) < s.quiet_pressure && p.div_v[a] >= 0.0)) c.kind[a] = Kind::quiet;
     else c.kind[a] = Kind::seed;
     c.seeds += c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving;
     const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
@@ -213,7 +215,7 @@ struct AdaptReport {
   TransferReport transfer;
   std::size_t leaves = 0, band_leaves = 0, remapped_leaves = 0;
   std::size_t before = 0, after = 0, remapped = 0, created = 0;
-  std::size_t stranded = 0;  // seeds in leaves finer than themselves (mode e cannot refine them)
+  std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves (mode e leaves them)
   std::size_t crowded = 0;   // probes of remapped cells that fell in a leaf of seeds (mode e)
 };
 
@@ -260,8 +262,10 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
       mismatch = mismatch || c.level[a] != level;
-      allowed[k] = allowed[k] && (s.remap_all || c.kind[a] != Kind::seed);
-      r.stranded += c.kind[a] == Kind::seed && c.level[a] < level;
+      const bool pristine = c.kind[a] == Kind::pristine_at_rest || c.kind[a] == Kind::pristine_moving;
+      const bool may = c.level[a] < level ? pristine : c.level[a] > level ? pristine || c.kind[a] == Kind::quiet : true;
+      allowed[k] = allowed[k] && (s.remap_all || may);
+      r.stranded += !pristine && c.level[a] < level;
     }
     remap[k] = bins.count(k) > 0 && allowed[k] && (s.remap_all || mismatch);
   }

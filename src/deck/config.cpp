@@ -134,7 +134,7 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
         fmt::format("resolution.d_over_dx ({:g}) over a power of 2 between 2 and 4096", fine), fmt::format("{:g}", base));
   c.levels = static_cast<int>(std::lround(ratio));
   auto number_or = [&d](const char* key, double fallback) { return d.has(key) ? d.number(key) : fallback; };
-  c.quiet_pressure = number_or("resolution.quiet_pressure_GPa", 0.1);
+  c.quiet_pressure = number_or("resolution.quiet_pressure_GPa", 0.0);
   c.burn_low = number_or("resolution.burn_low", 1e-4);
   c.burn_high = number_or("resolution.burn_high", 0.99);
   if (!(c.burn_low < c.burn_high))

@@ -96,7 +96,7 @@ struct RunConfig {
   enum class Resolution { standard, uniform, zoned, grid, ahead } resolution = Resolution::standard;
   long regularise_every = 0;    // steps (uniform, grid, ahead)
   int levels = 0;               // zoned, grid, ahead: log2(d_over_dx / base_d_over_dx)
-  double quiet_pressure = 0.1;  // GPa
+  double quiet_pressure = 0;    // GPa; 0: released material is not quiet
   double burn_low = 1e-4, burn_high = 0.99;
   int threads = 1;
 };

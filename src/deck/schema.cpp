@@ -100,8 +100,10 @@ std::vector<KeySpec> make_schema() {
                "zoned, grid, ahead: the coarsest d/Delta, resolution.d_over_dx over a power of "
                "2 (unset: resolution.d_over_dx / 8; zoned: / 4)"});
   s.push_back({"resolution.quiet_pressure_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
-               "grid, ahead: unburnt material below this pressure and not compressing is "
-               "released (quiet: it may be coarsened); unset: 0.1"});
+               "grid, ahead: unburnt material below this pressure in magnitude and not "
+               "compressing is released (quiet: it may be coarsened; never refined again); "
+               "unset: 0, none is (a flyer coarsened and refined as waves cross it can grow a "
+               "tensile instability)"});
   s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
                "grid, ahead: material with F above it is burning (never quiet) until F "
                "reaches resolution.burn_high; unset: 1e-4"});
