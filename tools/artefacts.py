@@ -84,6 +84,7 @@ def main():
     regs = [(int(s), float(t), float(k)) for s, t, k in
             re.findall(r"regularised at step (\d+), t = ([-0-9.e+]+) us: .*?, ([-0-9.e+]+) of kinetic", log)]
     shell = None
+    shell_errors = (None, None)
     shock_depths = []
     front = os.path.join(a.ref, "front.csv")
     if regs and os.path.exists(front):
@@ -96,12 +97,14 @@ def main():
             near |= np.abs(depth - X) <= 2 * h
         if near.any() and (~near).any() and err[~near].mean() > 0:
             shell = float(err[near].mean() / err[~near].mean())
+            shell_errors = (float(err[near].mean()), float(err[~near].mean()))
     jumps = [(int(n), float(b), float(af), float(noise)) for n, b, af, noise in re.findall(
         r"burn rate across the regularisation at step (\d+): before ([-0-9.e+]+), after ([-0-9.e+]+) "
         r"\(1/us; the mean step-to-step change before it ([-0-9.e+]+)\)", log)]
     summary = json.load(open(os.path.join(a.test, "summary.json")))
     out = {"test": a.test, "reference": a.ref, "time_us": test["time"], "cell_mm": cell,
-           "F_L1": L1, "shell_index": shell, "shock_depths_mm": shock_depths,
+           "F_L1": L1, "shell_index": shell, "shell_mean_errors": {"near": shell_errors[0], "elsewhere": shell_errors[1]},
+           "shock_depths_mm": shock_depths,
            "regularisations": len(regs), "kinetic_to_heat": [k for _, _, k in regs],
            "burn_rate_jumps": [{"step": n, "before": b, "after": af, "step_change": noise}
                                for n, b, af, noise in jumps],
@@ -111,6 +114,8 @@ def main():
     print(f"  F error (mass-weighted L1)  {L1:.4f}")
     print(f"  shell index                 {'n/a (no regularisation inside the front trajectory)' if shell is None else f'{shell:.3f}'}"
           f"  ({len(shock_depths)} shock depths: {', '.join(f'{x:.3f}' for x in shock_depths)} mm)")
+    if shell is not None:
+        print(f"  mean |F - F_ref| near them {shell_errors[0]:.3g}, elsewhere {shell_errors[1]:.3g}")
     print(f"  regularisations             {len(regs)}, kinetic energy to heat each: "
           f"{', '.join(f'{k:.2e}' for _, _, k in regs) if regs else '-'}")
     if jumps:

@@ -232,12 +232,14 @@ def raster_shape(extent, spacing):
     return max(1, int(round((y1 - y0) / pixel))), max(1, int(round((x1 - x0) / pixel)))
 
 
-def rasterise(p, extent, chunk=1 << 19):
-    """Image of the nearest particle's value at each pixel centre, NaN where none is near."""
+def rasterise(p, extent, chunk=1 << 19, spread=2.0):
+    """Image of the nearest particle's value at each pixel centre, NaN where none is near.
+    `spread`: the largest particle spacing over the median one that is taken as it is (2; an
+    adaptive run's coarse particles are 2^levels apart: its run directory has grid/)."""
     x0, x1, y0, y1 = extent
     # No specks where h is below the local spacing; a stray huge h must not blow up the cells.
     typical = float(np.median(p.spacing))
-    reach = REACH * np.clip(p.spacing, typical, 2.0 * typical)
+    reach = REACH * np.clip(p.spacing, typical, spread * typical)
     ny, nx = raster_shape(extent, typical)
     image = np.full(ny * nx, np.nan)
     cell = reach.max()
@@ -325,6 +327,25 @@ def draw(panels, field, vmin=None, vmax=None, labels=None):
     return fig
 
 
+def draw_leaves(ax, run, t, mirror):
+    """The 2D forest's leaves of RUN_DIR/grid nearest t as outlines (band white, others grey)."""
+    files = sorted(glob.glob(os.path.join(run, "grid", "*.h5")))
+    if not files:
+        sys.exit(f"{run}: no grid/ snapshots (resolution.mode zoned, grid or ahead write them)")
+    times = []
+    for f in files:
+        with h5py.File(f, "r") as h:
+            times.append(float(h.attrs["time"][0]))
+    with h5py.File(files[int(np.argmin(np.abs(np.array(times) - t)))], "r") as h:
+        xyz, cells, band = h["position"][...], h["connectivity"][...], h["band"][...]
+    from matplotlib.collections import PolyCollection
+    for flip in ([1, -1] if mirror else [1]):
+        quads = xyz[cells][:, :, :2] * np.array([1, flip])
+        for selected, colour, width in ((band == 0, "0.55", 0.3), (band != 0, "white", 0.3)):
+            ax.add_collection(PolyCollection(quads[selected], facecolors="none", edgecolors=colour,
+                                             linewidths=width))
+
+
 # --- the command ----------------------------------------------------------------------------
 
 def parse_args(argv=None):
@@ -349,6 +370,9 @@ def parse_args(argv=None):
     ap.add_argument("--layout", choices=["side", "split"], default="side",
                     help="--compare: two panels, or split: RUN_DIR above y = 0 and "
                          "RUN_DIR2 mirrored below (the report's 3D figures)")
+    ap.add_argument("--grid", action="store_true",
+                    help="outline the adaptive forest's leaves (RUN_DIR/grid, the snapshot nearest "
+                         "--time): band leaves white, the others grey")
     ap.add_argument("--self-test", action="store_true", help="check on synthetic snapshots")
     args = ap.parse_args(argv)
     if not args.self_test and (args.run is None or args.time is None):
@@ -376,6 +400,7 @@ def title_of(label, field, plane):
 def build_panels(args):
     """The rasterised panels and, for the split layout, the labels of its halves."""
     runs = [args.run] + ([args.compare] if args.compare else [])
+    spread = 16.0 if any(os.path.isdir(os.path.join(r, "grid")) for r in runs) else 2.0
     labels = args.label or [os.path.basename(os.path.normpath(r)) for r in runs]
     planes = [load_plane(r, lab, args) for r, lab in zip(runs, labels)]
     if args.compare and args.layout == "split":
@@ -383,13 +408,13 @@ def build_panels(args):
         both = merged(upper, mirrored(planes[1], lower_only=True))
         extent = view_extent([both], args.xlim, args.ylim)
         title = " | ".join(f"{lab} t = {p.time:.4g} µs" for lab, p in zip(labels, planes))
-        return [Panel(rasterise(both, extent), extent,
+        return [Panel(rasterise(both, extent, spread=spread), extent,
                       f"{args.field.replace('_', ' ')}: {title}")], [
             f"{labels[0]} (above)", f"{labels[1]} (below, mirrored)"]
     if args.mirror:
         planes = [mirrored(p) for p in planes]
     extent = view_extent(planes, args.xlim, args.ylim)
-    return [Panel(rasterise(p, extent), extent, title_of(lab, args.field, p))
+    return [Panel(rasterise(p, extent, spread=spread), extent, title_of(lab, args.field, p))
             for p, lab in zip(planes, labels)], None
 
 
@@ -402,6 +427,8 @@ def render(args):
     """Build, draw and write the figure; returns the panels (for the self-test)."""
     panels, split_labels = build_panels(args)
     fig = draw(panels, args.field, args.vmin, args.vmax, split_labels)
+    if args.grid:
+        draw_leaves(fig.axes[0], args.run, args.time, args.mirror)
     out = args.out or default_out(args)
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
