@@ -9,7 +9,8 @@ finest=${FINEST:-"200:160 100:160 50:80 25:40 12.5:20"}
 for pair in $finest; do
   d=${pair%%:*}
   r=${pair##*:}
-  /usr/bin/python3 bench/critical_study.py --thickness "$d" --res "$r" --tag "uniform_d${d}_r$r"
+  /usr/bin/python3 bench/critical_study.py --thickness "$d" --res "$r" --tag "uniform_d${d}_r$r" \
+    --set resolution.mode=standard || echo "uniform d = $d: failed"
   /usr/bin/python3 bench/critical_study.py --thickness "$d" --res "$r" --tag "ahead_d${d}_r$r" \
-    --set resolution.mode=ahead
+    --set resolution.mode=ahead || echo "ahead d = $d: failed"
 done

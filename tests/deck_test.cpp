@@ -191,8 +191,10 @@ TEST(Deck, ResolutionModeKeysAreCheckedAgainstTheMode) {
     }
     return "";
   };
-  expect_contains(config_error({"resolution.regularise_every=50"}),
+  expect_contains(config_error({"resolution.mode=standard", "resolution.regularise_every=50"}),
                   "key 'resolution.regularise_every': expected no value with resolution.mode = \"standard\"");
+  expect_contains(config_error({"resolution.d_over_dx=1.5", "resolution.regularise_every=50"}),
+                  "expected no value with resolution.mode = \"auto\" (standard here)");
   expect_contains(config_error({"resolution.mode=uniform", "resolution.base_d_over_dx=5"}),
                   "key 'resolution.base_d_over_dx': expected no value with resolution.mode = \"uniform\"");
   expect_contains(config_error({"resolution.mode=ahead", "resolution.base_d_over_dx=3"}),
@@ -204,6 +206,16 @@ TEST(Deck, ResolutionModeKeysAreCheckedAgainstTheMode) {
   EXPECT_EQ(c.levels, 3);  // unset: d_over_dx / 8
   EXPECT_EQ(c.regularise_every, 50);
   EXPECT_EQ(config_error({"resolution.mode=ahead", "resolution.base_d_over_dx=5"}), "");
+  // auto: ahead in a flyer scene (base d/dx / 8, / 4 or / 2 below 8 and 4), standard across
+  // periodic boundaries and in gas scenes.
+  using R = ignis::RunConfig::Resolution;
+  EXPECT_EQ(ignis::make_config(Deck::parse(kGood, "deck.toml")).resolution, R::ahead);
+  EXPECT_EQ(ignis::make_config(Deck::parse(kGood, "deck.toml", {"resolution.d_over_dx=4"})).levels, 2);
+  EXPECT_EQ(ignis::make_config(Deck::parse(kGood, "deck.toml", {"scene.kind=flyer_2d", "flyer.width_um=200",
+                                                                "pellet.width_mm=0.2", "domain.symmetry=full",
+                                                                "domain.transverse=periodic"}))
+                .resolution,
+            R::standard);
 }
 
 TEST(Deck, CommandLineExitsNonZeroOnABadDeck) {

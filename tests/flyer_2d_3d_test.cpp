@@ -204,7 +204,7 @@ namespace {
 // static alpha = 1 of issue 10, the 1D kernel reaching 4 spacings: > 0.05 is asserted, so
 // that the test fails if the skipping stops skipping).
 void expect_skipping_changes_nothing(const std::string& deck, std::vector<std::string> sets,
-                                     const std::string& name) {
+                                     const std::string& name, double min_skipped = 0.05) {
   const std::string on = test::fresh_dir(name + "_skip"), off = test::fresh_dir(name + "_full");
   sets.push_back("output.snapshots=true");
   sets.push_back("output.snapshot_interval_us=1");  // the first and the last
@@ -220,7 +220,7 @@ void expect_skipping_changes_nothing(const std::string& deck, std::vector<std::s
         << field;
   const double skipped = summary(on).at("rest_skipped_fraction").number();
   std::printf("%s: %.3f of the particle-evaluations skipped\n", name.c_str(), skipped);
-  EXPECT_GT(skipped, 0.05);
+  EXPECT_GT(skipped, min_skipped);
   EXPECT_EQ(summary(off).at("rest_skipped_fraction").number(), 0.0);
 }
 
@@ -228,13 +228,21 @@ TEST(RestRegion, SkippingChangesNothing2D) {
   expect_skipping_changes_nothing(
       kSmallFlyer2D,
       {"flyer.strength=kapton_dupont", "reaction.enabled=true", "flyer.velocity_km_s=3.5",
-       "pellet.length_mm=0.4", "pellet.width_mm=0.8", "time.end_us=0.04"},
+       "pellet.length_mm=0.4", "pellet.width_mm=0.8", "time.end_us=0.04", "resolution.mode=standard"},
       "rest_2d");
 }
 
 TEST(RestRegion, SkippingChangesNothing1D) {
-  expect_skipping_changes_nothing(test::kInertDeck, {"reaction.enabled=true", "time.end_us=0.05"},
-                                  "rest_1d");
+  expect_skipping_changes_nothing(test::kInertDeck,
+                                  {"reaction.enabled=true", "time.end_us=0.05", "resolution.mode=standard"}, "rest_1d");
+}
+
+// Re-zoned (mode ahead), the region at rest is coarse, few particles, mostly within reach of
+// the band: little is skipped (measured 0.5 % in 2D), and skipping still changes nothing.
+TEST(RestRegion, SkippingChangesNothingWhenZoned) {
+  expect_skipping_changes_nothing(test::kInertDeck,
+                                  {"reaction.enabled=true", "time.end_us=0.05", "resolution.mode=ahead"},
+                                  "rest_1d_ahead", 0.0);
 }
 
 }  // namespace

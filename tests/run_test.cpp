@@ -46,9 +46,10 @@ Contact read_contact(const std::string& file) {
 TEST(Run, ConservesMassMomentumAndEnergy) {
   const std::string dir = test::fresh_dir("conservation");
   const auto out = test::run_deck(test::kInertDeck,
-                                     {"resolution.d_over_dx=20", "time.end_us=0.1"}, dir);
+                                     {"resolution.d_over_dx=20", "time.end_us=0.1", "resolution.mode=standard"}, dir);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const std::string s = test::read_file(dir + "/summary.json");
+  // Standard SPH (re-zoning conserves mass to round-off, not exactly: Run.AheadZoning...).
   // Mass is carried by fixed particle masses: exact. The pair terms are antisymmetric and
   // the energy update is compatible (particles/time_step.hpp), so momentum and energy
   // change only by round-off: ~1e-16 per step over ~1e3 steps, relative to the impact's
@@ -215,9 +216,10 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
 // time, the band a large part of the 1.5 mm pellet; 0.36 at d/dx = 80 to 0.3 us; allowed
 // 0.9), total energy to round-off.
 TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
-  const std::vector<std::string> sets = {"resolution.d_over_dx=40", "time.end_us=0.15", "output.snapshots=false"};
+  const std::vector<std::string> sets = {"resolution.d_over_dx=40", "time.end_us=0.15", "output.snapshots=false",
+                                         "resolution.mode=standard"};
   auto ahead = sets;
-  ahead.push_back("resolution.mode=ahead");
+  ahead.back() = "resolution.mode=ahead";
   const std::string a = test::fresh_dir("ahead_ref"), b = test::fresh_dir("ahead");
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);
   const auto out = test::run_deck(test::kInertDeck, ahead, b);
@@ -240,9 +242,9 @@ TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
 
 TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
   const std::vector<std::string> sets = {"resolution.d_over_dx=20", "time.end_us=0.15",
-                                         "output.snapshots=false"};
+                                         "output.snapshots=false", "resolution.mode=standard"};
   auto regularised = sets;
-  regularised.push_back("resolution.mode=uniform");
+  regularised.back() = "resolution.mode=uniform";
   regularised.push_back("resolution.regularise_every=50");
   const std::string a = test::fresh_dir("regularised_ref"), b = test::fresh_dir("regularised");
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);

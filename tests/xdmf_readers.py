@@ -1,6 +1,9 @@
 """series.xmf is read as XDMF: parsed as XML (every DataItem names an existing dataset of
 the right shape), by meshio's XDMF time-series reader, and every snapshot carries the
-particle ids, unique, the same set in each (a particle can be followed).
+particle ids, unique, the same set in each (a particle can be followed) in standard SPH.
+An adaptive run (resolution.mode = ahead) changes its particles: each snapshot's ids are
+unique and its arrays as long as its own point count, and grid/series.xmf (the forest's
+leaves as quadrilaterals, level and band per cell) reads as XML and with meshio.
 Usage: xdmf_readers.py IGNIS_BINARY SOURCE_DIR"""
 import os
 import subprocess
@@ -17,7 +20,7 @@ with tempfile.TemporaryDirectory() as work:
     run = os.path.join(work, "run")
     subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
                     "--set", "resolution.d_over_dx=4", "--set", "time.end_us=0.02",
-                    "--set", "output.snapshot_interval_us=0.01"],
+                    "--set", "output.snapshot_interval_us=0.01", "--set", "resolution.mode=standard"],
                    check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     snap_dir = os.path.join(run, "snapshots")
     root = ET.parse(os.path.join(snap_dir, "series.xmf")).getroot()
@@ -32,7 +35,8 @@ with tempfile.TemporaryDirectory() as work:
             dims = tuple(int(d) for d in item.get("Dimensions").split())
             with h5py.File(os.path.join(snap_dir, file), "r") as h:
                 shape = h[name].shape
-            assert shape[0] == n and int(np.prod(shape)) == int(np.prod(dims)), (file, name, shape, dims)
+            rows = n * int(topo.get("NodesPerElement", "1")) if name == "position" else n
+            assert shape[0] == rows and int(np.prod(shape)) == int(np.prod(dims)), (file, name, shape, dims)
 
     ids = None
     with meshio.xdmf.TimeSeriesReader(os.path.join(snap_dir, "series.xmf")) as r:
@@ -61,3 +65,44 @@ with tempfile.TemporaryDirectory() as work:
         print(f"xdmf: ParaView's Xdmf3 reader: {out[-3]} points, {out[-2]} times")
     else:
         print("xdmf: ParaView not installed here: its reader not checked")
+
+# An adaptive run: particles created and removed, the forest beside them.
+with tempfile.TemporaryDirectory() as work:
+    run = os.path.join(work, "run")
+    subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
+                    "--set", "resolution.d_over_dx=8", "--set", "time.end_us=0.02",
+                    "--set", "output.snapshot_interval_us=0.01", "--set", "resolution.mode=ahead"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for series, centre in (("snapshots", "Node"), ("grid", "Cell")):
+        d = os.path.join(run, series)
+        grids = [g for g in ET.parse(os.path.join(d, "series.xmf")).getroot().iter("Grid")
+                 if g.get("GridType") == "Uniform"]
+        assert len(grids) >= 3, f"{series}: {len(grids)} snapshots"
+        counts = []
+        for g in grids:
+            topo = g.find("Topology")
+            cells, per = int(topo.get("NumberOfElements")), int(topo.get("NodesPerElement"))
+            counts.append(cells)
+            with h5py.File(os.path.join(d, g.find("Topology/DataItem").text.strip().split(":/")[0]), "r") as h:
+                assert h["connectivity"].shape[0] == cells
+                nodes = h["position"].shape[0]
+                for a in g.iter("Attribute"):
+                    name = a.get("Name")
+                    rows = nodes if a.get("Center") == "Node" else cells
+                    assert h[name].shape[0] == rows, (series, name, h[name].shape, rows)
+                    assert a.get("Center") in ("Node", centre), (series, name)
+                if series == "snapshots":
+                    ids = h["id"][...]
+                    assert len(np.unique(ids)) == len(ids), "ids repeat"
+                else:
+                    assert h["connectivity"][...].max() < nodes and per == 4
+                    assert set(np.unique(h["band"][...])) <= {0, 1}
+        if series == "snapshots":
+            assert len(set(counts)) > 1, f"the adaptive run kept its particle count {counts}"
+        with meshio.xdmf.TimeSeriesReader(os.path.join(d, "series.xmf")) as r:
+            points, cells = r.read_points_cells()
+            if series == "grid":
+                assert cells[0].type == "quad" and len(cells[0].data) == counts[0], (cells[0].type, counts[0])
+                _, _, cell_data = r.read_data(0)
+                assert len(np.asarray(cell_data["level"][0]).ravel()) == counts[0]
+        print(f"xdmf: adaptive run, {series}: {len(grids)} snapshots of {counts[0]}..{counts[-1]} {'particles' if series == 'snapshots' else 'leaves'}")

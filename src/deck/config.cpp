@@ -104,7 +104,13 @@ void read_gas(const deck::Deck& d, RunConfig& c) {
 // use for it.
 void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
   using R = RunConfig::Resolution;
-  const std::string& mode = d.string("resolution.mode");
+  const std::string& chosen = d.string("resolution.mode");
+  // auto: ahead wherever it applies (bench/RESULTS.md, section 6.1.1 in all five modes).
+  const bool periodic = d.string("domain.transverse") == "periodic";
+  const bool coarse = !is_gas_scene(c.scene.kind) && d.number("resolution.d_over_dx") < 2;
+  const std::string mode =
+      chosen != "auto" ? chosen : is_gas_scene(c.scene.kind) || periodic || coarse ? "standard" : "ahead";
+  const std::string label = chosen == "auto" ? fmt::format("\"auto\" ({} here)", mode) : "\"" + mode + "\"";
   c.resolution = mode == "uniform" ? R::uniform
                  : mode == "zoned" ? R::zoned
                  : mode == "grid"  ? R::grid
@@ -114,7 +120,7 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
   const bool zoning = c.resolution == R::zoned || c.resolution == R::grid || c.resolution == R::ahead;
   auto only_with = [&](const char* key, bool used, const char* modes) {
     if (d.has(key) && !used)
-      bad(d, key, fmt::format("no value with resolution.mode = \"{}\" (it applies to {})", mode, modes), "a value");
+      bad(d, key, fmt::format("no value with resolution.mode = {} (it applies to {})", label, modes), "a value");
   };
   only_with("resolution.regularise_every", repeated, "uniform, grid and ahead");
   for (const char* key : {"resolution.base_d_over_dx", "resolution.quiet_pressure_GPa",
@@ -127,7 +133,8 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
     bad(d, "resolution.mode", "a 2D or 3D scene for \"zoned\" (its zone is across the flyer's width)", "scene.kind = \"flyer_1d\"");
   const double fine = d.number("resolution.d_over_dx");
   const double base = d.has("resolution.base_d_over_dx") ? d.number("resolution.base_d_over_dx")
-                                                         : fine / (c.resolution == R::zoned ? 4 : 8);
+                     : c.resolution == R::zoned                ? fine / 4
+                                                               : fine / (fine >= 8 ? 8 : fine >= 4 ? 4 : 2);
   const double ratio = std::log2(fine / base);
   if (!(ratio >= 1 && std::abs(ratio - std::round(ratio)) < 1e-9 && ratio <= 12))
     bad(d, "resolution.base_d_over_dx",

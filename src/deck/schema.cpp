@@ -84,8 +84,11 @@ std::vector<KeySpec> make_schema() {
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
                      "solution a); auto: constant in 1D, density in 2D and 3D"));
-  s.push_back(choice("resolution.mode", "standard", {"standard", "uniform", "zoned", "grid", "ahead"},
-                     "section 6.1.1's solutions: standard SPH (a: nothing of the grid is built); "
+  s.push_back(choice("resolution.mode", "auto", {"auto", "standard", "uniform", "zoned", "grid", "ahead"},
+                     "section 6.1.1's solutions, or auto: ahead in flyer scenes (the same answers "
+                     "as standard at half the particle-steps, bench/RESULTS.md), standard in gas "
+                     "scenes, across periodic boundaries and below d/Delta = 2; standard SPH (a: "
+                     "nothing of the grid is built); "
                      "uniform (b: back onto the initial lattice every N steps); zoned (c: once, "
                      "a fine zone twice the flyer width across, coarser outside, 2D/3D); grid "
                      "(d: every N steps, every particle remapped on the forest with PETSc's h "
@@ -98,7 +101,7 @@ std::vector<KeySpec> make_schema() {
                "50); mass, momentum, total energy and m F are conserved to round-off"});
   s.push_back({"resolution.base_d_over_dx", Type::number, std::nullopt, false, 1, 1e6, false, {},
                "zoned, grid, ahead: the coarsest d/Delta, resolution.d_over_dx over a power of "
-               "2 (unset: resolution.d_over_dx / 8; zoned: / 4)"});
+               "2 (unset: resolution.d_over_dx / 8, or / 4, / 2 where d/Delta < 8, < 4; zoned: / 4)"});
   s.push_back({"resolution.quiet_pressure_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
                "grid, ahead: unburnt material below this pressure in magnitude and not "
                "compressing is released (quiet: it may be coarsened; never refined again); "

@@ -7,8 +7,8 @@
 //              h field gives per leaf (the report's regularisation);
 //   ahead (e): every N steps, only pristine material ahead of the shock refined and quiet
 //              material coarsened; no shocked or burning particle is remapped.
-// The forest is stateless between regularisations (built anew from the particles), so a
-// checkpoint needs nothing of it.
+// The forest is built anew from the particles at each regularisation; a checkpoint keeps
+// only the last one's leaves (for the snapshots) and the burn-rate record.
 #pragma once
 #include <fmt/format.h>
 
@@ -28,6 +28,14 @@
 #include "src/io/snapshot.hpp"
 
 namespace ignis {
+namespace grid {
+// A leaf in a checkpoint (the stage keeps the last regularisation's for the snapshots).
+template <int D>
+void archive(io::Archive& a, Leaf<D>& l) {
+  a & l.level & l.size;
+  for (auto& x : l.lo) a & x;
+}
+}  // namespace grid
 
 enum class Zoning { zoned, grid, ahead };
 
@@ -40,8 +48,8 @@ struct AdaptiveRegularisation : Stage<D> {
   coupling::PristineState pristine;
   double zone_half_width = 0;  // zoned: the fine zone's half width across the flight axis
   std::function<void(const std::string&)> log;
-  // The last regularisation's forest and its per-leaf band and h (for snapshots).
-  std::optional<grid::Forest<D>> forest;
+  // The last regularisation's leaves and their band flags and h (for snapshots).
+  std::vector<grid::Leaf<D>> leaves;
   std::vector<std::uint8_t> band;
   std::vector<double> leaf_h;
   double seconds = 0;  // wall time of all regularisations
@@ -53,15 +61,21 @@ struct AdaptiveRegularisation : Stage<D> {
     settings.remap_all = z != Zoning::ahead;
   }
 
-  bool due(long step) const {
-    if (step == 0) return true;
-    return zoning != Zoning::zoned && every > 0 && step % every == 0;
-  }
+  // Zoned before the first evaluation (the first snapshot shows it), then every N steps.
+  bool due(long step) const { return step > 0 && zoning != Zoning::zoned && every > 0 && step % every == 0; }
+
+  void at_start(Simulation<D>& sim) override { regularise(sim, false); }
+
+  void archive(io::Archive& a) override { a & leaves & band & leaf_h & seconds & burn_rate; }
 
   void before_step(Simulation<D>& sim) override {
     burn_rate.sample(sim, log);
     if (!due(sim.steps())) return;
     burn_rate.regularising(sim.steps());
+    regularise(sim, true);
+  }
+
+  void regularise(Simulation<D>& sim, bool evaluate) {
     const auto t0 = std::chrono::steady_clock::now();
     auto& p = sim.particles();
     const coupling::Classified<D> c = coupling::classify(p, pristine, settings);
@@ -76,20 +90,21 @@ struct AdaptiveRegularisation : Stage<D> {
           if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return false;
         return true;
       };
-    forest.emplace(coupling::forest_over<D>(p, settings, in_band));
-    band.assign(forest->size(), 0);
-    for (std::size_t k = 0; k < forest->size(); ++k) band[k] = in_band(forest->leaf(k));
+    const grid::Forest<D> forest = coupling::forest_over<D>(p, settings, in_band);
+    leaves = forest.leaves();
+    band.assign(forest.size(), 0);
+    for (std::size_t k = 0; k < forest.size(); ++k) band[k] = in_band(forest.leaf(k));
     std::vector<double> spacing;
-    if (zoning == Zoning::grid) spacing = h_field_spacing();
-    leaf_h.resize(forest->size());
-    for (std::size_t k = 0; k < forest->size(); ++k)
-      leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest->leaf(k).size / settings.per_leaf : spacing[k]);
+    if (zoning == Zoning::grid) spacing = h_field_spacing(forest);
+    leaf_h.resize(forest.size());
+    for (std::size_t k = 0; k < forest.size(); ++k)
+      leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest.leaf(k).size / settings.per_leaf : spacing[k]);
     const double t_forest = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::uint64_t first_new = p.next_id;
-    const coupling::AdaptReport r = coupling::regularise_on<D>(*forest, band, p, c, settings, spacing);
+    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, band, p, c, settings, spacing);
     if (r.remapped > 0) {
       return_stress_to_yield(p, sim.params(), first_new);
-      sim.reevaluate();
+      if (evaluate) sim.reevaluate();
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     seconds += dt;
@@ -105,22 +120,21 @@ struct AdaptiveRegularisation : Stage<D> {
   // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each
   // leaf's level, band flag, smoothing length and particle spacing; none before the first.
   std::optional<io::SnapshotData> grid_snapshot(double t) const {
-    if (!forest) return std::nullopt;
-    const auto& f = *forest;
+    if (leaves.empty()) return std::nullopt;
     constexpr int corners = 1 << D;
     // XDMF's node order: counter-clockwise around the lower face, then the upper face.
     constexpr int order2[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     io::SnapshotData g;
     g.time = t;
     g.topology = D == 1 ? "Polyline" : D == 2 ? "Quadrilateral" : "Hexahedron";
-    g.cells = f.size();
+    g.cells = leaves.size();
     g.nodes_per_cell = corners;
-    g.n = corners * f.size();
-    std::vector<double> xyz(3 * g.n, 0.0), h(f.size()), spacing(f.size());
-    std::vector<std::int64_t> level(f.size()), in_band(f.size());
+    g.n = corners * leaves.size();
+    std::vector<double> xyz(3 * g.n, 0.0), h(leaves.size()), spacing(leaves.size());
+    std::vector<std::int64_t> level(leaves.size()), in_band(leaves.size());
     g.connectivity.resize(g.n);
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      const auto& leaf = f.leaf(k);
+    for (std::size_t k = 0; k < leaves.size(); ++k) {
+      const auto& leaf = leaves[k];
       for (int c = 0; c < corners; ++c) {
         const std::size_t node = corners * k + static_cast<std::size_t>(c);
         int bit[3] = {c & 1, 0, 0};
@@ -165,9 +179,8 @@ struct AdaptiveRegularisation : Stage<D> {
 
   // Mode d: the particle spacing per leaf from the smoothing-length field, the leaves'
   // own h (eta times their level's spacing) as targets, face neighbours' h within 1.25.
-  std::vector<double> h_field_spacing() const {
+  std::vector<double> h_field_spacing(const grid::Forest<D>& f) const {
     coupling::HFieldProblem q;
-    const auto& f = *forest;
     for (std::size_t k = 0; k < f.size(); ++k) {
       q.volume.push_back(std::pow(f.leaf(k).size, D));
       q.h_target.push_back(settings.h_over_dx * f.leaf(k).size / settings.per_leaf);

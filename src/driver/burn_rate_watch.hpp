@@ -55,6 +55,11 @@ class BurnRateWatch {
     have_rate_ = false;  // the step after is compared with it, not counted as noise
   }
 
+  template <class A>
+  void archive(A& a) {
+    a & burnt_prev_ & t_prev_ & rate_ & before_ & change_sum_ & changes_ & pending_ & have_rate_;
+  }
+
  private:
   double burnt_prev_ = 0, t_prev_ = -1, rate_ = 0, before_ = 0, change_sum_ = 0;
   long changes_ = 0, pending_ = -1;

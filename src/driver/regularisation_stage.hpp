@@ -23,6 +23,8 @@ struct UniformRegularisation : Stage<D> {
   UniformRegularisation(long n, double dx, double eta, std::function<void(const std::string&)> l)
       : every(n), spacing(dx), h_over_dx(eta), log(std::move(l)) {}
 
+  void archive(io::Archive& a) override { a & burn_rate; }
+
   void before_step(Simulation<D>& s) override {
     burn_rate.sample(s, log);
     if (s.steps() == 0 || s.steps() % every != 0) return;

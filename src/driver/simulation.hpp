@@ -60,6 +60,10 @@ template <int D>
 struct Stage {
   virtual ~Stage() = default;
   virtual void before_step(Simulation<D>&) = 0;
+  // Before the first evaluation (the simulation evaluates right after: no reevaluate here).
+  virtual void at_start(Simulation<D>&) {}
+  // What the stage carries from one step to the next, for checkpoints.
+  virtual void archive(io::Archive&) {}
 };
 
 template <int D>
@@ -90,6 +94,7 @@ class Simulation {
   // The first evaluation: particles along the curve, neighbours and rates of the initial
   // state. Throws UnphysicalState as a step does.
   void start() {
+    for (auto& s : stages_) s->at_start(*this);
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     started_ = true;
     for (auto* o : observers_) o->started(*this);
@@ -152,6 +157,7 @@ class Simulation {
     if (burning != reaction_.has_value())
       throw std::runtime_error("checkpoint: the reaction differs from the deck's");
     if (reaction_) a & *reaction_;
+    for (auto& s : stages_) s->archive(a);
     if (a.is_loading()) started_ = true;
   }
 
