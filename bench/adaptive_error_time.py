@@ -42,14 +42,14 @@ def main():
                        stdout=subprocess.DEVNULL)
     rows = []
     for r in (40, 80, 160, 320):
-        for name, sets in (("standard", []), ("ahead", ["resolution.mode=ahead"])):
+        for name, sets in (("standard", ["resolution.mode=standard"]), ("ahead", ["resolution.mode=ahead"])):
             d, s = run(f"{name}_r{r}", [f"resolution.d_over_dx={r}", *sets])
             rows.append({"name": name, "d_over_dx": r, "dir": d, "wall_s": s["wall_s"],
                          "particles": s["particles"]["time_mean"], "particle_steps": s["particle_steps"]})
         # A fixed run with the ahead run's time-mean particle count: flyer + 1.5 mm pellet.
         mean = rows[-1]["particles"]
         r_eq = max(4, round(mean / (1 + 1.5 / 0.05)))
-        d, s = run(f"equal_r{r}", [f"resolution.d_over_dx={r_eq}"])
+        d, s = run(f"equal_r{r}", [f"resolution.d_over_dx={r_eq}", "resolution.mode=standard"])
         rows.append({"name": "standard, equal particles", "d_over_dx": r_eq, "dir": d, "wall_s": s["wall_s"],
                      "particles": s["particles"]["time_mean"], "particle_steps": s["particle_steps"]})
     path = os.path.join(OUT, "compare.json")
