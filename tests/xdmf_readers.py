@@ -106,3 +106,14 @@ with tempfile.TemporaryDirectory() as work:
                 _, _, cell_data = r.read_data(0)
                 assert len(np.asarray(cell_data["level"][0]).ravel()) == counts[0]
         print(f"xdmf: adaptive run, {series}: {len(grids)} snapshots of {counts[0]}..{counts[-1]} {'particles' if series == 'snapshots' else 'leaves'}")
+        if os.path.exists("/usr/bin/pvpython"):
+            script = (
+                "import sys\nfrom paraview.simple import Xdmf3ReaderS\n"
+                "r = Xdmf3ReaderS(FileName=[sys.argv[1]])\n"
+                "r.UpdatePipeline(r.TimestepValues[-1])\n"
+                "i = r.GetDataInformation()\n"
+                "print(i.GetNumberOfCells() if sys.argv[2] == 'grid' else i.GetNumberOfPoints(), len(r.TimestepValues))\n")
+            out = subprocess.run(["/usr/bin/pvpython", "-c", script, os.path.join(d, "series.xmf"), series],
+                                 capture_output=True, text=True, timeout=300).stdout.split()
+            assert out[-2:] == [str(counts[-1]), str(len(grids))], (series, out, counts[-1], len(grids))
+            print(f"xdmf: ParaView reads the adaptive run's {series}: {out[-2]} at the end, {out[-1]} times")
