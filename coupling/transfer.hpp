@@ -1,8 +1,7 @@
-// The transfer of a particle set's state onto a new particle set through the grid's leaves
-// (issue 12's regularisation): each old particle's amounts go to the new particles of its
-// material in its leaf, in equal shares (to the new particles of its material in the
-// leaf nearest to it where its own leaf has none of them). Every weight is non-negative and
-// each old particle's weights sum to one, so:
+// The transfer of a particle set's state onto a new particle set (issue 12's regularisation):
+// each old particle's amounts go to the new particles of its material in proportion to the
+// overlap of their cells (transfer_by_overlap, below). Every weight is non-negative and each
+// old particle's weights sum to one, so:
 // - mass (per material), momentum, total energy and reacted mass m F are conserved to
 //   round-off;
 // - every intensive field (the registry's Transfer::intensive: v, F, S, eps_p, alpha, ...)
@@ -13,8 +12,9 @@
 // - the kinetic energy the averaging of velocities removes becomes heat in e (reported).
 // New particles get new ids; the caller's `to` holds their positions, smoothing lengths and
 // materials (the registry's Transfer::placed and the material label). A new particle that
-// receives no mass (its leaf holds none of its material) is removed.
+// receives no mass (no old cell of its material overlaps it) is removed.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,9 +23,6 @@
 #include <unordered_map>
 #include <vector>
 
-#include "coupling/points.hpp"
-#include "grid/binning.hpp"
-#include "grid/forest.hpp"
 #include "particles/particle_set.hpp"
 
 namespace ignis::coupling {
@@ -143,70 +140,6 @@ void prepare_new_set(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
      ...);
   }, Set::fields());
   to.n_real = n_new;
-}
-
-template <int D>
-TransferReport transfer(const grid::Forest<D>& f, const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
-  TransferReport report;
-  prepare_new_set(from, to);
-  const std::size_t n_new = to.size();
-  const grid::Bins old_bins = grid::bin_points<D>(f, points_of(from));
-  const grid::Bins new_bins = grid::bin_points<D>(f, points_of(to));
-
-  // A group: the new particles of one material in one leaf.
-  std::vector<std::int64_t> group_of(n_new);
-  std::vector<std::vector<std::uint32_t>> members;
-  std::vector<int> group_material;
-  std::vector<std::int64_t> leaf_first_group(f.size() + 1, 0);
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    leaf_first_group[k] = static_cast<std::int64_t>(members.size());
-    for (std::uint32_t i = new_bins.start[k]; i < new_bins.start[k + 1]; ++i) {
-      const std::uint32_t j = new_bins.order[i];
-      std::int64_t g = -1;
-      for (std::size_t q = static_cast<std::size_t>(leaf_first_group[k]); q < members.size(); ++q)
-        if (group_material[q] == to.material[j]) g = static_cast<std::int64_t>(q);
-      if (g < 0) {
-        g = static_cast<std::int64_t>(members.size());
-        members.emplace_back();
-        group_material.push_back(to.material[j]);
-      }
-      members[static_cast<std::size_t>(g)].push_back(j);
-      group_of[j] = g;
-    }
-  }
-  leaf_first_group[f.size()] = static_cast<std::int64_t>(members.size());
-  auto group_in_leaf = [&](std::size_t k, int material) -> std::int64_t {
-    for (auto g = leaf_first_group[k]; g < leaf_first_group[k + 1]; ++g)
-      if (group_material[static_cast<std::size_t>(g)] == material) return g;
-    return -1;
-  };
-  // The group each old particle gives to.
-  std::vector<std::int64_t> target(from.size());
-  for (std::size_t a = 0; a < from.size(); ++a) {
-    std::int64_t g = group_in_leaf(old_bins.leaf[a], from.material[a]);
-    if (g < 0) {  // the nearest new particle of its material
-      ++report.orphans;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < n_new; ++j)
-        if (to.material[j] == from.material[a] && (to.x[j] - from.x[a]).squaredNorm() < best) {
-          best = (to.x[j] - from.x[a]).squaredNorm();
-          g = group_of[j];
-        }
-      if (g < 0) throw std::invalid_argument("coupling::transfer: the new set has no particle of material " +
-                                             std::to_string(from.material[a]));
-    }
-    target[a] = g;
-  }
-
-  // Equal shares of each group.
-  std::vector<Weight> pairs;
-  for (std::size_t a = 0; a < from.size(); ++a) {
-    const auto& group = members[static_cast<std::size_t>(target[a])];
-    const double share = 1.0 / static_cast<double>(group.size());
-    for (std::uint32_t j : group) pairs.push_back({static_cast<std::uint32_t>(a), static_cast<std::int64_t>(j), share});
-  }
-  apply_weights<D>(from, to, pairs, report);
-  return report;
 }
 
 // The transfer by overlap: each old particle stands for the cube of its volume m / rho

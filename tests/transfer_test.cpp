@@ -1,4 +1,4 @@
-// The transfer through the grid's leaves onto a new particle set: totals conserved to
+// The overlap transfer onto a new particle set (coupling/transfer.hpp): totals conserved to
 // round-off (mass per material, momentum, total energy, reacted mass), bounds kept (F in
 // [0, 1], m and rho positive), the kinetic energy turned into heat reported and equal to
 // the energy books, new ids, and a uniform state moved onto its own lattice unchanged.
@@ -74,22 +74,15 @@ TYPED_TEST(TransferTest, ConservesTotalsAndKeepsBounds) {
     old.F[a] = u(rng) < 0.3 ? 1.0 : u(rng);
   }
   old.next_id = old.size();
-  std::array<double, D> lo{};
-  std::array<int, D> trees{};
-  trees.fill(1);
-  grid::Forest<D> f(lo, L, trees, 2, 6);
-  std::vector<int> tags(f.size(), 0);
-  tags[0] = 1;  // leaves of two sizes
-  f.adapt(tags);
-  auto fresh = lattice<D>(L, D == 1 ? 0.0137 : 0.05);  // another spacing: orphans possible
-  auto by_overlap = fresh;
+  const double spacing = D == 1 ? 0.0137 : 0.05;  // another spacing: orphans possible
+  auto fresh = lattice<D>(L, spacing);
   const Totals before = totals(old);
   const double kinetic_before = [&] {
     double k = 0;
     for (std::size_t a = 0; a < old.size(); ++a) k += 0.5 * old.m[a] * old.v[a].squaredNorm();
     return k;
   }();
-  const auto report = coupling::transfer<D>(f, old, fresh);
+  const auto report = coupling::transfer_by_overlap<D>(old, fresh, std::vector<double>(fresh.size(), spacing));
   const Totals after = totals(fresh);
   const double tol = 1e-12;
   EXPECT_NEAR(after.mass0, before.mass0, tol * before.mass0);
@@ -104,27 +97,15 @@ TYPED_TEST(TransferTest, ConservesTotalsAndKeepsBounds) {
     EXPECT_GE(fresh.F[j], 0.0);
     EXPECT_LE(fresh.F[j], 1.0);
     EXPECT_GE(fresh.id[j], old.size());  // new ids, unique
-    if (j > 0) EXPECT_GT(fresh.id[j], fresh.id[j - 1]);
+    if (j > 0) {
+      EXPECT_GT(fresh.id[j], fresh.id[j - 1]);
+    }
     kinetic_after += 0.5 * fresh.m[j] * fresh.v[j].squaredNorm();
   }
   EXPECT_GT(report.kinetic_to_heat, 0.0);
   EXPECT_NEAR(report.kinetic_to_heat, kinetic_before - kinetic_after, tol * kinetic_before);
   std::printf("transfer %dD: %zu -> %zu particles, %zu orphans, %zu dropped\n", D, old.size(), fresh.size(),
               report.orphans, report.dropped);
-  // The same by overlap of cells.
-  const auto overlap = coupling::transfer_by_overlap<D>(old, by_overlap,
-                                                        std::vector<double>(by_overlap.size(), D == 1 ? 0.0137 : 0.05));
-  const Totals o = totals(by_overlap);
-  EXPECT_NEAR(o.mass0, before.mass0, tol * before.mass0);
-  EXPECT_NEAR(o.mass1, before.mass1, tol * before.mass1);
-  EXPECT_NEAR(o.energy, before.energy, tol * before.energy);
-  EXPECT_NEAR(o.burnt, before.burnt, tol * before.burnt);
-  for (int k = 0; k < D; ++k) EXPECT_NEAR(o.momentum[k], before.momentum[k], tol * before.mass0);
-  for (std::size_t j = 0; j < by_overlap.size(); ++j) {
-    EXPECT_GE(by_overlap.F[j], 0.0);
-    EXPECT_LE(by_overlap.F[j], 1.0);
-  }
-  EXPECT_GE(overlap.kinetic_to_heat, 0.0);
 }
 
 // A uniform state moved onto the lattice it sits on: every value as it was.
@@ -139,37 +120,23 @@ TYPED_TEST(TransferTest, UniformStateOnItsOwnLatticeIsUnchanged) {
     old.F[a] = 0.2;
     old.material[a] = 1;
   }
-  std::array<double, D> lo{};
-  std::array<int, D> trees{};
-  trees.fill(1);
-  grid::Forest<D> f(lo, 1.0, trees, 3, 3);
-  auto fresh = lattice<D>(1.0, D == 1 ? 1.0 / 64 : 1.0 / 32);
-  for (auto& m : fresh.material) m = 1;
-  const auto report = coupling::transfer<D>(f, old, fresh);
-  EXPECT_EQ(report.dropped, 0u);
-  EXPECT_EQ(report.orphans, 0u);
-  ASSERT_EQ(fresh.size(), old.size());
-  for (std::size_t j = 0; j < fresh.size(); ++j) {
-    EXPECT_NEAR(fresh.m[j], 0.25, 1e-15);
-    EXPECT_NEAR(fresh.rho[j], 1.7, 1e-14);
-    EXPECT_NEAR(fresh.e[j], 0.3, 1e-14);
-    EXPECT_NEAR(fresh.v[j][0], 1.5, 1e-14);
-    EXPECT_NEAR(fresh.F[j], 0.2, 1e-15);
-  }
-  EXPECT_NEAR(report.kinetic_to_heat, 0.0, 1e-12);
-  // By overlap: with masses rho dx^D each old cell is a lattice cell, so each new particle
-  // is its old particle.
+  // With masses rho dx^D each old cell is a lattice cell, so each new particle is its old
+  // particle.
   const double dx = D == 1 ? 1.0 / 64 : 1.0 / 32;
   for (auto& m : old.m) m = 1.7 * std::pow(dx, D);
   auto same = lattice<D>(1.0, dx);
   for (auto& m : same.material) m = 1;
-  coupling::transfer_by_overlap<D>(old, same, std::vector<double>(same.size(), dx));
+  const auto report = coupling::transfer_by_overlap<D>(old, same, std::vector<double>(same.size(), dx));
+  EXPECT_EQ(report.dropped, 0u);
+  EXPECT_EQ(report.orphans, 0u);
+  EXPECT_NEAR(report.kinetic_to_heat, 0.0, 1e-12);
   ASSERT_EQ(same.size(), old.size());
   for (std::size_t j = 0; j < same.size(); ++j) {
     EXPECT_NEAR(same.m[j], old.m[0], 1e-14 * old.m[0]);
     EXPECT_NEAR(same.rho[j], 1.7, 1e-13);
     EXPECT_NEAR(same.e[j], 0.3, 1e-13);
     EXPECT_NEAR(same.v[j][0], 1.5, 1e-13);
+    EXPECT_EQ(same.F[j], 0.2);  // every source shares it: copied exactly
   }
 }
 
@@ -177,10 +144,10 @@ TYPED_TEST(TransferTest, UniformStateOnItsOwnLatticeIsUnchanged) {
 
 namespace {
 
-// The new set's material boundary lies elsewhere than the old one's, and its spacing is
-// wider than the leaves: old particles whose leaf holds no new particle of their material
-// go to the nearest ones (orphans), new particles whose leaf holds none of their material
-// are removed (dropped), and each material's mass is still conserved.
+// The new set's material boundary lies elsewhere than the old one's: old particles whose
+// cell overlaps no new particle of their material go to the nearest ones (orphans), new
+// particles that no old cell of their material overlaps are removed (dropped), and each
+// material's mass is still conserved.
 TEST(Transfer, OrphansAndDroppedParticlesKeepEachMaterialsMass) {
   auto old = lattice<1>(1.0, 0.01);
   for (std::size_t a = 0; a < old.size(); ++a) {
@@ -188,11 +155,10 @@ TEST(Transfer, OrphansAndDroppedParticlesKeepEachMaterialsMass) {
     old.rho[a] = 1.0;
     old.v[a][0] = old.x[a][0];
   }
-  grid::Forest<1> f({0.0}, 1.0, {1}, 6, 6);  // leaves of 1/64 < the new spacing
   auto fresh = lattice<1>(1.0, 0.03);
   for (std::size_t j = 0; j < fresh.size(); ++j) fresh.material[j] = fresh.x[j][0] < 0.5 ? 0 : 1;
   const Totals before = totals(old);
-  const auto report = coupling::transfer<1>(f, old, fresh);
+  const auto report = coupling::transfer_by_overlap<1>(old, fresh, std::vector<double>(fresh.size(), 0.03));
   const Totals after = totals(fresh);
   EXPECT_GT(report.orphans, 0u);
   EXPECT_GT(report.dropped, 0u);
