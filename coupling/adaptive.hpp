@@ -271,12 +271,10 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
   }
   // A remapped particle's cell may reach into leaves that hold no particle of their own (a
   // coarse cell over several fine leaves) or only quiet ones: they are remapped with it, or
-  // its material would crowd into its own leaf's sites. Leaves found by sampling the cell at
-  // a quarter of the finest leaf.
-  std::vector<std::uint32_t> todo;
-  for (std::size_t k = 0; k < f.size(); ++k)
-    if (remap[k]) todo.push_back(static_cast<std::uint32_t>(k));
-  const double probe = 0.25 * s.per_leaf * s.fine_spacing;
+  // its material would crowd into its own leaf's sites. Every leaf is a union of cells of the
+  // finest leaves' lattice, so probing the centre of each such cell the particle's cell
+  // overlaps finds them all; a cell inside its own leaf needs no probe.
+  const double fine_leaf = s.per_leaf * s.fine_spacing;
   std::array<double, D> lo_f, hi_f;
   for (int d = 0; d < D; ++d) {
     lo_f[d] = f.leaf(0).lo[d];
@@ -287,20 +285,31 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
       lo_f[d] = std::min(lo_f[d], leaf.lo[d]);
       hi_f[d] = std::max(hi_f[d], leaf.lo[d] + leaf.size);
     }
+  std::vector<std::uint32_t> todo;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (remap[k]) todo.push_back(static_cast<std::uint32_t>(k));
   while (!todo.empty()) {
     const std::uint32_t k = todo.back();
     todo.pop_back();
+    const auto& own = f.leaf(k);
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
       const double half = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
-      const long n = std::max(1L, static_cast<long>(std::ceil(2 * half / probe)));
+      std::array<long, D> c0, n;
+      bool inside_own = true;
       long count = 1;
-      for (int d = 0; d < D; ++d) count *= n;
+      for (int d = 0; d < D; ++d) {
+        inside_own = inside_own && p.x[a][d] - half >= own.lo[d] && p.x[a][d] + half <= own.lo[d] + own.size;
+        c0[d] = static_cast<long>(std::floor((p.x[a][d] - half - lo_f[d]) / fine_leaf));
+        n[d] = static_cast<long>(std::floor((p.x[a][d] + half - lo_f[d]) / fine_leaf)) - c0[d] + 1;
+        count *= n[d];
+      }
+      if (inside_own) continue;
       for (long q = 0; q < count; ++q) {
         std::array<double, D> x;
         bool inside = true;
-        for (long d = 0, rest = q; d < D; ++d, rest /= n) {
-          x[d] = p.x[a][d] - half + (static_cast<double>(rest % n) + 0.5) * (2 * half / static_cast<double>(n));
+        for (long d = 0, rest = q; d < D; rest /= n[d], ++d) {
+          x[d] = lo_f[d] + (static_cast<double>(c0[d] + rest % n[d]) + 0.5) * fine_leaf;
           inside = inside && x[d] >= lo_f[d] && x[d] < hi_f[d];
         }
         if (!inside) continue;
