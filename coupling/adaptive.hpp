@@ -216,7 +216,7 @@ struct AdaptReport {
   std::size_t leaves = 0, band_leaves = 0, remapped_leaves = 0;
   std::size_t before = 0, after = 0, remapped = 0, created = 0;
   std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves (mode e leaves them)
-  std::size_t crowded = 0;   // probes of remapped cells that fell in a leaf of seeds (mode e)
+  std::size_t filled = 0;    // empty leaves remapped because a remapped particle's cell reaches them
 };
 
 // The real particles `keep` of p (ghosts dropped), in that order.
@@ -270,10 +270,13 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
     remap[k] = bins.count(k) > 0 && allowed[k] && (s.remap_all || mismatch);
   }
   // A remapped particle's cell may reach into leaves that hold no particle of their own (a
-  // coarse cell over several fine leaves) or only quiet ones: they are remapped with it, or
-  // its material would crowd into its own leaf's sites. Every leaf is a union of cells of the
-  // finest leaves' lattice, so probing the centre of each such cell the particle's cell
-  // overlaps finds them all; a cell inside its own leaf needs no probe.
+  // coarse cell over several fine leaves): they are remapped with it, or its material would
+  // crowd into its own leaf's sites (masses 2 m, 1D). A leaf with particles of its own is
+  // left as it is (pulling those in too would remap every quiet leaf next to a remapped one
+  // at each regularisation, a chain along the burnt products that smeared the CJ state:
+  // +5 % at the sonic point, 1D). Every leaf is a union of cells of the finest leaves'
+  // lattice, so probing the centre of each such cell the particle's cell overlaps finds them
+  // all; a cell inside its own leaf needs no probe.
   const double fine_leaf = s.per_leaf * s.fine_spacing;
   std::array<double, D> lo_f, hi_f;
   for (int d = 0; d < D; ++d) {
@@ -300,8 +303,10 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
       long count = 1;
       for (int d = 0; d < D; ++d) {
         inside_own = inside_own && p.x[a][d] - half >= own.lo[d] && p.x[a][d] + half <= own.lo[d] + own.size;
-        c0[d] = static_cast<long>(std::floor((p.x[a][d] - half - lo_f[d]) / fine_leaf));
-        n[d] = static_cast<long>(std::floor((p.x[a][d] + half - lo_f[d]) / fine_leaf)) - c0[d] + 1;
+        // The cells the cube overlaps with positive volume: one that a face only touches (the
+        // aligned lattices' rule) is not one of them, to round-off.
+        c0[d] = static_cast<long>(std::floor((p.x[a][d] - half - lo_f[d]) / fine_leaf + 1e-9));
+        n[d] = static_cast<long>(std::ceil((p.x[a][d] + half - lo_f[d]) / fine_leaf - 1e-9)) - c0[d];
         count *= n[d];
       }
       if (inside_own) continue;
@@ -314,13 +319,9 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
         }
         if (!inside) continue;
         const std::size_t j = f.locate(x);
-        if (remap[j]) continue;
-        if (!allowed[j]) {
-          ++r.crowded;
-          continue;
-        }
-        remap[j] = 1;
-        todo.push_back(static_cast<std::uint32_t>(j));
+        if (remap[j] || bins.count(j) > 0) continue;
+        remap[j] = 1;  // empty: it holds no particle to probe further
+        ++r.filled;
       }
     }
   }

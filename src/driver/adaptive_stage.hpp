@@ -110,11 +110,11 @@ struct AdaptiveRegularisation : Stage<D> {
     seconds += dt;
     log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
-                    "energy to heat, {} orphans, {} dropped, {} seeds coarser than their leaf, {} crowded; {:.3g} s "
+                    "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf, {} empty leaves filled; {:.3g} s "
                     "({:.3g} s classifying, building the forest and, in mode grid, its h field)",
                     sim.steps(), sim.time(), r.leaves, r.band_leaves, lead * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
-                    r.transfer.dropped, r.stranded, r.crowded, dt, t_forest));
+                    r.transfer.dropped, r.stranded, r.filled, dt, t_forest));
   }
 
   // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each
