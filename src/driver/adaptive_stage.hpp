@@ -115,6 +115,11 @@ struct AdaptiveRegularisation : Stage<D> {
                     sim.steps(), sim.time(), r.leaves, r.band_leaves, lead * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
                     r.transfer.dropped, r.stranded, r.filled, dt, t_forest));
+    if (zoning == Zoning::ahead && r.stranded > 0)
+      log(fmt::format("warning: {} disturbed particles are coarser than their leaf: a wave reached coarse "
+                      "material before it was refined (refine more often: a smaller "
+                      "resolution.regularise_every; or resolution.mode = standard)",
+                      r.stranded));
   }
 
   // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each
