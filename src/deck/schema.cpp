@@ -10,9 +10,6 @@ KeySpec num(std::string key, double fallback, double min, double max, std::strin
   return {std::move(key), Type::number, Value{fallback}, false, min, max, min_exclusive, {},
           std::move(doc)};
 }
-KeySpec required_num(std::string key, double min, double max, std::string doc) {
-  return {std::move(key), Type::number, std::nullopt, true, min, max, true, {}, std::move(doc)};
-}
 KeySpec integer(std::string key, long fallback, double min, double max, std::string doc) {
   return {std::move(key), Type::integer, Value{fallback}, false, min, max, false, {},
           std::move(doc)};
