@@ -64,10 +64,6 @@ struct AdaptSettings {
 // Each material's initial state (density, specific energy), from the scene at t = 0.
 struct PristineState {
   std::vector<double> rho, e;
-  template <class A>
-  void archive(A& a) {
-    a & rho & e;
-  }
 };
 
 template <int D>
@@ -213,7 +209,7 @@ grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s
 
 struct AdaptReport {
   TransferReport transfer;
-  std::size_t leaves = 0, band_leaves = 0, remapped_leaves = 0;
+  std::size_t leaves = 0, remapped_leaves = 0;
   std::size_t before = 0, after = 0, remapped = 0, created = 0;
   std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves (mode e leaves them)
   std::size_t filled = 0;    // empty leaves remapped because a remapped particle's cell reaches them
@@ -246,7 +242,7 @@ void append(sph::ParticleSet<D>& a, const sph::ParticleSet<D>& b) {
 // particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
 // was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
 template <int D>
-AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8_t>& band, sph::ParticleSet<D>& p,
+AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
                           const Classified<D>& c, const AdaptSettings& s, const std::vector<double>& spacing = {}) {
   AdaptReport r;
   r.before = p.n_real;
@@ -257,7 +253,6 @@ AdaptReport regularise_on(const grid::Forest<D>& f, const std::vector<std::uint8
   std::vector<std::uint8_t> remap(f.size(), 0), allowed(f.size(), 1);
   for (std::size_t k = 0; k < f.size(); ++k) {
     const int level = f.leaf(k).level;
-    r.band_leaves += band[k];
     bool mismatch = false;
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];

@@ -134,14 +134,11 @@ TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
   auto p = burning_state();
   const auto s = settings_1d();
   const auto before = totals(p);
-  const auto ids_before = p.id;
   const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
   const coupling::SeedBand<1> band(p, c, s.lead);
   const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
-  std::vector<std::uint8_t> in_band(f.size());
-  for (std::size_t k = 0; k < f.size(); ++k) in_band[k] = band.near(f.leaf(k));
   const std::uint64_t first_new = p.next_id;
-  const auto r = coupling::regularise_on<1>(f, in_band, p, c, s);
+  const auto r = coupling::regularise_on<1>(f, p, c, s);
   EXPECT_GT(r.remapped, 0u);
   EXPECT_LT(r.after, r.before);
   EXPECT_EQ(r.stranded, 0u);
@@ -176,8 +173,7 @@ TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
   const auto c2 = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
   const coupling::SeedBand<1> band2(p, c2, s.lead);
   const auto f2 = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band2.near(l); });
-  std::vector<std::uint8_t> in_band2(f2.size());
-  EXPECT_EQ(coupling::regularise_on<1>(f2, in_band2, p, c2, s).remapped, 0u);
+  EXPECT_EQ(coupling::regularise_on<1>(f2, p, c2, s).remapped, 0u);
 }
 
 // Pristine coarse material beside a moving flyer (a seed) is refined to the finest spacing
@@ -199,8 +195,7 @@ TEST(Adaptive, PristineMaterialIsRefinedExactlyAheadOfAFlyer) {
   const auto c = coupling::classify(p, pristine, s);
   const coupling::SeedBand<1> band(p, c, s.lead);
   const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
-  std::vector<std::uint8_t> in_band(f.size());
-  const auto r = coupling::regularise_on<1>(f, in_band, p, c, s);
+  const auto r = coupling::regularise_on<1>(f, p, c, s);
   EXPECT_GT(r.after, r.before);
   expect_conserved<1>(before, totals(p), before.energy);
   std::size_t fine = 0;
@@ -247,8 +242,7 @@ TEST(Adaptive, GridRemapConservesAndIsTheIdentityOnAUniformState) {
   const auto c = coupling::classify(p, pristine, s);
   const coupling::SeedBand<2> band(p, c, 0.05);
   const auto f = coupling::forest_over<2>(p, s, [&](const grid::Leaf<2>& l) { return band.near(l); });
-  std::vector<std::uint8_t> in_band(f.size());
-  coupling::regularise_on<2>(f, in_band, p, c, s);
+  coupling::regularise_on<2>(f, p, c, s);
   expect_conserved<2>(before, totals(p), before.energy);
   for (std::size_t a = 0; a < p.n_real; ++a) {
     EXPECT_GE(p.F[a], 0.0);
@@ -263,8 +257,7 @@ TEST(Adaptive, GridRemapConservesAndIsTheIdentityOnAUniformState) {
   const auto original = q;
   const auto cq = coupling::classify(q, coupling::pristine_state_of(original), s);
   const auto fq = coupling::forest_over<2>(q, s, [](const grid::Leaf<2>&) { return true; });  // all finest
-  std::vector<std::uint8_t> all(fq.size(), 1);
-  coupling::regularise_on<2>(fq, all, q, cq, s);
+  coupling::regularise_on<2>(fq, q, cq, s);
   ASSERT_EQ(q.n_real, original.n_real);
   std::vector<std::size_t> by_position(q.n_real);
   for (std::size_t a = 0; a < q.n_real; ++a) {

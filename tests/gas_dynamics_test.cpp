@@ -193,6 +193,24 @@ SodFigures sod_figures(const std::string& snapshot) {
           u_star * t};
 }
 
+// Each star state within 1 % of the exact one, the shock and the contact within 0.005.
+void expect_star_states_and_waves(const SodFigures& f) {
+  EXPECT_NEAR(f.p_left, f.p_left_exact, 0.01 * f.p_left_exact);
+  EXPECT_NEAR(f.p_right, f.p_right_exact, 0.01 * f.p_right_exact);
+  EXPECT_NEAR(f.rho_left, f.rho_left_exact, 0.01 * f.rho_left_exact);
+  EXPECT_NEAR(f.rho_right, f.rho_right_exact, 0.01 * f.rho_right_exact);
+  EXPECT_NEAR(f.shock, f.shock_exact, 0.005);
+  EXPECT_NEAR(f.contact, f.contact_exact, 0.005);
+}
+
+// One line of a Sod run's figures: L1, the star states' and the waves' errors.
+void print_sod(const char* what, const SodFigures& f) {
+  std::printf("%s: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, shock %+.4f, contact %+.4f\n", what,
+              f.l1, 100 * (f.p_left / f.p_left_exact - 1), 100 * (f.p_right / f.p_right_exact - 1),
+              100 * (f.rho_left / f.rho_left_exact - 1), 100 * (f.rho_right / f.rho_right_exact - 1),
+              f.shock - f.shock_exact, f.contact - f.contact_exact);
+}
+
 TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
   const std::string dir = ignis::test::fresh_dir("sod_deck");
   const auto out = run_simulation(
@@ -201,18 +219,9 @@ TEST(SodScene, FromItsDeckAgainstTheExactSolution) {
       dir, nullptr);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const SodFigures f = sod_figures(dir + "/snapshots/0004.h5");
-  std::printf("Sod dx = 0.00125: L1 %.4f, p* %+.2f %% / %+.2f %%, rho* %+.2f %% / %+.2f %%, "
-              "shock %+.4f, contact %+.4f\n",
-              f.l1, 100 * (f.p_left / f.p_left_exact - 1), 100 * (f.p_right / f.p_right_exact - 1),
-              100 * (f.rho_left / f.rho_left_exact - 1), 100 * (f.rho_right / f.rho_right_exact - 1),
-              f.shock - f.shock_exact, f.contact - f.contact_exact);
+  print_sod("Sod dx = 0.00125", f);
   EXPECT_LT(f.l1, 0.01);
-  EXPECT_NEAR(f.p_left, f.p_left_exact, 0.01 * f.p_left_exact);
-  EXPECT_NEAR(f.p_right, f.p_right_exact, 0.01 * f.p_right_exact);
-  EXPECT_NEAR(f.rho_left, f.rho_left_exact, 0.01 * f.rho_left_exact);
-  EXPECT_NEAR(f.rho_right, f.rho_right_exact, 0.01 * f.rho_right_exact);
-  EXPECT_NEAR(f.shock, f.shock_exact, 0.005);
-  EXPECT_NEAR(f.contact, f.contact_exact, 0.005);
+  expect_star_states_and_waves(f);
 }
 
 // Sod's tube of the test above regularised once, mid-run (mode uniform at step 800 of 1373:
@@ -233,19 +242,11 @@ TEST(SodScene, RegularisedMidRunStaysWithinItsUnregularisedErrorBound) {
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   ASSERT_NE(ignis::test::read_file(b + "/log.txt").find("regularised at step 800"), std::string::npos);
   const SodFigures f = sod_figures(a + "/snapshots/0004.h5"), g = sod_figures(b + "/snapshots/0004.h5");
-  std::printf("Sod dx = 0.00125 regularised: L1 %.4f (plain %.4f), p* %+.2f %% / %+.2f %%, rho* %+.2f %% / "
-              "%+.2f %%, shock %+.4f, contact %+.4f\n",
-              g.l1, f.l1, 100 * (g.p_left / g.p_left_exact - 1), 100 * (g.p_right / g.p_right_exact - 1),
-              100 * (g.rho_left / g.rho_left_exact - 1), 100 * (g.rho_right / g.rho_right_exact - 1),
-              g.shock - g.shock_exact, g.contact - g.contact_exact);
+  print_sod("Sod dx = 0.00125 plain", f);
+  print_sod("Sod dx = 0.00125 regularised", g);
   EXPECT_LT(g.l1, 0.01);
   EXPECT_LT(g.l1, 1.3 * f.l1);
-  EXPECT_NEAR(g.p_left, g.p_left_exact, 0.01 * g.p_left_exact);
-  EXPECT_NEAR(g.p_right, g.p_right_exact, 0.01 * g.p_right_exact);
-  EXPECT_NEAR(g.rho_left, g.rho_left_exact, 0.01 * g.rho_left_exact);
-  EXPECT_NEAR(g.rho_right, g.rho_right_exact, 0.01 * g.rho_right_exact);
-  EXPECT_NEAR(g.shock, g.shock_exact, 0.005);
-  EXPECT_NEAR(g.contact, g.contact_exact, 0.005);
+  expect_star_states_and_waves(g);
 }
 
 }  // namespace

@@ -207,6 +207,22 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
 // impact keeps its gauges: peaks within 3 % and arrivals within 0.5 ns of the standard run
 // (measured: 0.9 % and 0.1 ns at d/dx = 20; the standard run's own error against the
 // Lagrangian reference at this resolution is ~4 %), and its total energy to round-off.
+// Run `test`'s gauges against run `ref`'s: each peak within `peak` of the reference's (or of
+// `floor` GPa where that is larger), each arrival at 1 GPa within `arrival` us.
+void expect_same_gauges(const std::string& test, const std::string& ref_dir, double peak, double floor,
+                        double arrival) {
+  const auto ref = diagnostics::read_run_gauges(ref_dir), reg = diagnostics::read_run_gauges(test);
+  ASSERT_EQ(ref.names.size(), reg.names.size());
+  for (std::size_t g = 0; g < ref.names.size(); ++g) {
+    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
+    const double p_reg = *std::max_element(reg.P[g].begin(), reg.P[g].end());
+    EXPECT_NEAR(p_reg, p_ref, peak * std::max(p_ref, floor)) << ref.names[g];
+    EXPECT_NEAR(diagnostics::arrival_time(reg.t, reg.P[g], 1.0), diagnostics::arrival_time(ref.t, ref.P[g], 1.0),
+                arrival)
+        << ref.names[g];
+  }
+}
+
 // Mode e (resolution.mode = ahead): fine (d/dx = 40) in the band around the flyer and the
 // shock, coarse (d/dx = 5) elsewhere, refining only pristine material ahead of the shock.
 // No shocked particle is remapped, so the gauges are the fine uniform run's to what the
@@ -225,16 +241,7 @@ TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
   const auto out = test::run_deck(test::kInertDeck, ahead, b);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
-  const auto ref = diagnostics::read_run_gauges(a), reg = diagnostics::read_run_gauges(b);
-  ASSERT_EQ(ref.names.size(), reg.names.size());
-  for (std::size_t g = 0; g < ref.names.size(); ++g) {
-    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
-    const double p_reg = *std::max_element(reg.P[g].begin(), reg.P[g].end());
-    EXPECT_NEAR(p_reg, p_ref, 0.005 * std::max(p_ref, 1.0)) << ref.names[g];
-    EXPECT_NEAR(diagnostics::arrival_time(reg.t, reg.P[g], 1.0), diagnostics::arrival_time(ref.t, ref.P[g], 1.0),
-                0.1e-3)
-        << ref.names[g];
-  }
+  expect_same_gauges(b, a, 0.005, 1.0, 0.1e-3);
   const std::string sa = test::read_file(a + "/summary.json"), sb = test::read_file(b + "/summary.json");
   EXPECT_LT(json_number(sb, "energy"), 1e-11);
   EXPECT_LT(json_number(sb, "particle_steps"), 0.9 * json_number(sa, "particle_steps"));
@@ -251,15 +258,6 @@ TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
   const auto out = test::run_deck(test::kInertDeck, regularised, b);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
-  const auto ref = diagnostics::read_run_gauges(a), reg = diagnostics::read_run_gauges(b);
-  ASSERT_EQ(ref.names.size(), reg.names.size());
-  for (std::size_t g = 0; g < ref.names.size(); ++g) {
-    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
-    const double p_reg = *std::max_element(reg.P[g].begin(), reg.P[g].end());
-    EXPECT_NEAR(p_reg, p_ref, 0.03 * p_ref) << ref.names[g];
-    EXPECT_NEAR(diagnostics::arrival_time(reg.t, reg.P[g], 1.0), diagnostics::arrival_time(ref.t, ref.P[g], 1.0),
-                0.5e-3)
-        << ref.names[g];
-  }
+  expect_same_gauges(b, a, 0.03, 0.0, 0.5e-3);
   EXPECT_LT(json_number(test::read_file(b + "/summary.json"), "energy"), 1e-11);
 }

@@ -16,12 +16,19 @@ import meshio
 import numpy as np
 
 ignis, src = sys.argv[1], sys.argv[2]
+
+
+def run_width_deck(run, d_over_dx, mode):
+    """examples/2d/flyer_width.toml to 0.02 us, a snapshot every 0.01 us, into `run`."""
+    subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
+                    "--set", f"resolution.d_over_dx={d_over_dx}", "--set", "time.end_us=0.02",
+                    "--set", "output.snapshot_interval_us=0.01", "--set", f"resolution.mode={mode}"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
 with tempfile.TemporaryDirectory() as work:
     run = os.path.join(work, "run")
-    subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
-                    "--set", "resolution.d_over_dx=4", "--set", "time.end_us=0.02",
-                    "--set", "output.snapshot_interval_us=0.01", "--set", "resolution.mode=standard"],
-                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    run_width_deck(run, 4, "standard")
     snap_dir = os.path.join(run, "snapshots")
     root = ET.parse(os.path.join(snap_dir, "series.xmf")).getroot()
     grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
@@ -69,10 +76,7 @@ with tempfile.TemporaryDirectory() as work:
 # An adaptive run: particles created and removed, the forest beside them.
 with tempfile.TemporaryDirectory() as work:
     run = os.path.join(work, "run")
-    subprocess.run([ignis, "run", os.path.join(src, "examples/2d/flyer_width.toml"), "--out", run,
-                    "--set", "resolution.d_over_dx=8", "--set", "time.end_us=0.02",
-                    "--set", "output.snapshot_interval_us=0.01", "--set", "resolution.mode=ahead"],
-                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    run_width_deck(run, 8, "ahead")
     for series, centre in (("snapshots", "Node"), ("grid", "Cell")):
         d = os.path.join(run, series)
         grids = [g for g in ET.parse(os.path.join(d, "series.xmf")).getroot().iter("Grid")

@@ -74,10 +74,12 @@ class Panel:
 
 # --- snapshots ------------------------------------------------------------------------------
 
-def snapshot_files(run_dir):
-    files = sorted(glob.glob(os.path.join(run_dir, "snapshots", "[0-9]*.h5")))
+def snapshot_files(run_dir, series="snapshots"):
+    """A run's snapshots, or (series "grid") its adaptive forest's, in order."""
+    files = sorted(glob.glob(os.path.join(run_dir, series, "[0-9]*.h5")))
     if not files:
-        sys.exit(f"no snapshots in {os.path.join(run_dir, 'snapshots')}")
+        sys.exit(f"no snapshots in {os.path.join(run_dir, series)}" +
+                 (" (resolution.mode zoned, grid and ahead write them)" if series == "grid" else ""))
     return files
 
 
@@ -86,9 +88,9 @@ def snapshot_time(path):
         return float(np.ravel(h.attrs["time"])[0])
 
 
-def nearest_snapshot(run_dir, wanted):
+def nearest_snapshot(run_dir, wanted, series="snapshots"):
     """(path, time) of the snapshot whose time is nearest `wanted` (us)."""
-    files = snapshot_files(run_dir)
+    files = snapshot_files(run_dir, series)
     times = np.array([snapshot_time(f) for f in files])
     i = int(np.argmin(np.abs(times - wanted)))
     return files[i], float(times[i])
@@ -329,14 +331,8 @@ def draw(panels, field, vmin=None, vmax=None, labels=None):
 
 def draw_leaves(ax, run, t, mirror):
     """The 2D forest's leaves of RUN_DIR/grid nearest t as outlines (band white, others grey)."""
-    files = sorted(glob.glob(os.path.join(run, "grid", "*.h5")))
-    if not files:
-        sys.exit(f"{run}: no grid/ snapshots (resolution.mode zoned, grid or ahead write them)")
-    times = []
-    for f in files:
-        with h5py.File(f, "r") as h:
-            times.append(float(h.attrs["time"][0]))
-    with h5py.File(files[int(np.argmin(np.abs(np.array(times) - t)))], "r") as h:
+    path, _ = nearest_snapshot(run, t, "grid")
+    with h5py.File(path, "r") as h:
         xyz, cells, band = h["position"][...], h["connectivity"][...], h["band"][...]
     from matplotlib.collections import PolyCollection
     for flip in ([1, -1] if mirror else [1]):

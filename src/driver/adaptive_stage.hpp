@@ -12,6 +12,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <limits>
@@ -52,7 +53,6 @@ struct AdaptiveRegularisation : Stage<D> {
   std::vector<grid::Leaf<D>> leaves;
   std::vector<std::uint8_t> band;
   std::vector<double> leaf_h;
-  double seconds = 0;  // wall time of all regularisations
   BurnRateWatch<D> burn_rate;
 
   AdaptiveRegularisation(Zoning z, long n, double c, const coupling::AdaptSettings& s,
@@ -66,7 +66,7 @@ struct AdaptiveRegularisation : Stage<D> {
 
   void at_start(Simulation<D>& sim) override { regularise(sim, false); }
 
-  void archive(io::Archive& a) override { a & leaves & band & leaf_h & seconds & burn_rate; }
+  void archive(io::Archive& a) override { a & leaves & band & leaf_h & burn_rate; }
 
   void before_step(Simulation<D>& sim) override {
     burn_rate.sample(sim, log);
@@ -101,18 +101,17 @@ struct AdaptiveRegularisation : Stage<D> {
       leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest.leaf(k).size / settings.per_leaf : spacing[k]);
     const double t_forest = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::uint64_t first_new = p.next_id;
-    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, band, p, c, settings, spacing);
+    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing);
     if (r.remapped > 0) {
       return_stress_to_yield(p, sim.params(), first_new);
       if (evaluate) sim.reevaluate();
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    seconds += dt;
     log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
                     "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf, {} empty leaves filled; {:.3g} s "
                     "({:.3g} s classifying, building the forest and, in mode grid, its h field)",
-                    sim.steps(), sim.time(), r.leaves, r.band_leaves, lead * 1e3, r.before, r.after,
+                    sim.steps(), sim.time(), r.leaves, std::count(band.begin(), band.end(), 1), lead * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
                     r.transfer.dropped, r.stranded, r.filled, dt, t_forest));
     if (zoning == Zoning::ahead && r.stranded > 0)
