@@ -215,29 +215,6 @@ struct AdaptReport {
   std::size_t filled = 0;    // empty leaves remapped because a remapped particle's cell reaches them
 };
 
-// The real particles `keep` of p (ghosts dropped), in that order.
-template <int D>
-sph::ParticleSet<D> subset(const sph::ParticleSet<D>& p, const std::vector<std::uint32_t>& keep) {
-  sph::ParticleSet<D> q = p;
-  q.permute(keep);
-  q.resize_storage(keep.size());
-  q.n_real = keep.size();
-  q.origin.clear();
-  q.image.clear();
-  return q;
-}
-
-// Appends b's real particles to a's (same optional fields).
-template <int D>
-void append(sph::ParticleSet<D>& a, const sph::ParticleSet<D>& b) {
-  sph::for_each_field(a, [&b](const auto& f, auto& to) {
-    const auto& from = b.*(f.member);
-    to.insert(to.end(), from.begin(), from.end());
-  });
-  a.n_real = a.size();
-  a.next_id = std::max(a.next_id, b.next_id);
-}
-
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
 // particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
 // was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
@@ -332,7 +309,7 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
     r.after = p.n_real;
     return r;
   }
-  const sph::ParticleSet<D> old = subset(p, remapped);
+  const sph::ParticleSet<D> old = sph::subset(p, remapped);
   const CellOwner<D> owners(old);
   sph::ParticleSet<D> fresh;
   std::vector<double> cells;
@@ -359,8 +336,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
   fresh.n_real = fresh.size();
   r.transfer = transfer_by_overlap<D>(old, fresh, cells);
   r.created = fresh.n_real;
-  p = subset(p, kept);
-  append(p, fresh);
+  p = sph::subset(p, kept);
+  sph::append(p, fresh);
   r.after = p.n_real;
   return r;
 }

@@ -1,6 +1,7 @@
 // Particle storage: structure of arrays, real particles first, ghost copies appended.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +12,9 @@ namespace ignis::sph {
 // The state that is integrated in time, and what the EOS derives from it (P, c). Every
 // array is declared in fields() (fields.hpp): add a field there and it is resized, imaged
 // into ghosts, permuted, remapped and written with the others.
+// ParticleSet::held of an outflow buffer's particle (an inflow buffer's is 1).
+inline constexpr std::uint8_t kOutflowHeld = 2;
+
 template <int D>
 struct ParticleSet {
   // integrated state
@@ -31,6 +35,12 @@ struct ParticleSet {
   // 1 where the material has failed in tension (it then carries neither tension nor shear);
   // empty when no material has a tensile limit
   std::vector<std::uint8_t> failed;
+  // Non-zero where the particle lies in an open boundary's buffer (src/driver/moving_domain.hpp):
+  // it is evaluated (a neighbour of the others, its rates booked as what crosses the
+  // boundary) but not integrated: it keeps its state and drifts at its velocity, which an
+  // outflow buffer's (kOutflowHeld; an inflow buffer's is 1, at rest) takes from the flow
+  // ahead of it. Empty without open boundaries.
+  std::vector<std::uint8_t> held;
   // A particle's label, unique over the run and independent of its index: it follows the
   // particle through every reordering, and a created particle takes the next one.
   std::vector<std::uint64_t> id;
@@ -59,6 +69,7 @@ struct ParticleSet {
         field("sound_speed", &P::c, G::copy, T::derived),
         field("burn_fraction", &P::F, G::copy, T::intensive, true),
         field("failed", &P::failed, G::copy, T::label, true),
+        field("held", &P::held, G::copy, T::label, true),
         field("id", &P::id, G::copy, T::identity),
         field("initial_position", &P::x0, G::position, T::lagrangian));
   }
@@ -74,6 +85,7 @@ struct ParticleSet {
   std::size_t size() const { return x.size(); }
   std::size_t n_ghost() const { return x.size() - n_real; }
   bool has_strength() const { return !S.empty(); }
+  bool is_held(std::size_t a) const { return !held.empty() && held[a] != 0; }
 
   void enable_strength() {
     S.assign(size(), Tensor<D>::Zero());
@@ -124,6 +136,29 @@ struct ParticleSet {
     });
   }
 };
+
+// The real particles `keep` of p (ghosts dropped), in that order.
+template <int D>
+ParticleSet<D> subset(const ParticleSet<D>& p, const std::vector<std::uint32_t>& keep) {
+  ParticleSet<D> q = p;
+  q.permute(keep);
+  q.resize_storage(keep.size());
+  q.n_real = keep.size();
+  q.origin.clear();
+  q.image.clear();
+  return q;
+}
+
+// Appends b's real particles to a's (same optional fields).
+template <int D>
+void append(ParticleSet<D>& a, const ParticleSet<D>& b) {
+  for_each_field(a, [&b](const auto& f, auto& to) {
+    const auto& from = b.*(f.member);
+    to.insert(to.end(), from.begin(), from.end());
+  });
+  a.n_real = a.size();
+  a.next_id = std::max(a.next_id, b.next_id);
+}
 
 // Time derivatives of the integrated state, and the per-particle sums the switches use; for
 // the real particles only. Pair quantities are per entry k of the neighbour list.

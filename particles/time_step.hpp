@@ -23,6 +23,12 @@
 namespace ignis::sph {
 
 template <int D>
+struct HeldBack {
+  Vec<D> momentum = Vec<D>::Zero();
+  double energy = 0;
+};
+
+template <int D>
 struct StepWorkspace {
   NeighbourSearch<D> search;
   NeighbourList neighbours;
@@ -44,6 +50,10 @@ struct StepWorkspace {
   // reorder costs an extra evaluation). 1D particles barely change their order, and the 1D
   // search keeps its own: they are sorted once.
   int sort_interval = D == 1 ? 0 : 100, steps_since_sort = 0;
+  // What the rates of held particles (ParticleSet::held) would have given them, summed over
+  // the steps: the momentum and energy the rest of the particles received through the open
+  // boundaries' buffers, as the integrator books them (the run's ledger closes with it).
+  HeldBack<D> held_back;
   // The time from the last evaluation to this one (0: the same state again, as after a
   // reorder), over which the Cullen-Dehnen switch takes the rate of change of div v.
   double since_last_evaluation = 0;
@@ -58,6 +68,7 @@ void update_cullen_dehnen(ParticleSet<D>& p, const Rates<D>& r, const Dissipatio
   const std::size_t n = p.n_real;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    if (p.is_held(a)) continue;  // held in its state
     const double div_v = r.grad_v[a].trace();
     p.alpha[a] = cullen_dehnen_alpha(p.alpha[a], div_v, p.div_v[a], dt, p.h[a], p.c[a],
                                      d.alpha_max, d.decay_C);
@@ -117,6 +128,7 @@ double stable_dt(const ParticleSet<D>& p, const Rates<D>& r, double cfl) {
   double dt = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : dt)
   for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (p.is_held(a)) continue;  // not integrated
     dt = std::min(dt, cfl * p.h[a] / r.v_sig[a]);
     const double acc = r.dv[a].norm();
     if (acc > 0.0) dt = std::min(dt, 0.25 * std::sqrt(p.h[a] / acc));
@@ -140,6 +152,34 @@ void update_deviator(ParticleSet<D>& p, std::size_t a, const Tensor<D>& from, co
   if (book) p.eps_p[a] += d_eps;
 }
 
+// A held particle through the first half of a step: its state as it is (the half-step
+// values the second half and the heating read), drifting at its velocity.
+template <int D>
+void hold(ParticleSet<D>& p, StepWorkspace<D>& w, std::size_t a, bool strength, double dt) {
+  w.v_half[a] = p.v[a];
+  p.x[a] += dt * p.v[a];
+  w.rho_half[a] = p.rho[a];
+  w.e_half[a] = p.e[a];
+  w.alpha_half[a] = p.alpha[a];
+  w.lambda_half[a] = p.lambda[a];
+  if (strength) w.S_half[a] = p.S[a];
+}
+
+// What a half kick of rates dv would give the held particles, booked: m dv dt/2 of
+// momentum and the kinetic energy of that kick at the velocity they keep. With the heating
+// booked at the step's end, this is exactly what the integrator's pair forces and work gave
+// the other particles through them (each pair term is antisymmetric), to round-off.
+template <int D>
+void book_held_kick(const ParticleSet<D>& p, const std::vector<Vec<D>>& dv, double half_dt,
+                    HeldBack<D>& b) {
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (!p.held[a]) continue;
+    const Vec<D> kick = half_dt * dv[a];
+    b.momentum += p.m[a] * kick;
+    b.energy += p.m[a] * p.v[a].dot(kick);
+  }
+}
+
 template <int D, class Derive>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
              const Boundaries<D>& bc, double dt, Derive&& derive) {
@@ -160,8 +200,14 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   w.v_half.resize(n);
   for (auto* a : {&w.rho_half, &w.e_half, &w.alpha_half, &w.lambda_half}) a->resize(n);
   if (strength) w.S_half.resize(n);
+  const bool any_held = !p.held.empty();
+  if (any_held) book_held_kick(p, r.dv, h, w.held_back);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    if (any_held && p.held[a]) {
+      hold(p, w, a, strength, dt);
+      continue;
+    }
     w.v_half[a] = p.v[a] + h * r.dv[a];
     w.rho_half[a] = p.rho[a] * std::exp(h * r.dlnrho[a]);
     w.e_half[a] = p.e[a] + h * r.de[a];
@@ -181,8 +227,13 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   }
   w.since_last_evaluation = dt;
   evaluate(p, w, prm, bc, derive);
+  if (any_held) book_held_kick(p, r.dv, h, w.held_back);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    if (any_held && p.held[a]) {
+      w.v_half[a] = p.v[a];
+      continue;
+    }
     p.v[a] = w.v_half[a] + h * r.dv[a];
     p.rho[a] = w.rho_half[a] * std::exp(h * r.dlnrho[a]);
     if (prm.h_eta > 0) p.h[a] = smoothing_length<D>(prm, p.m[a], p.rho[a]);
@@ -197,9 +248,13 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   add_work_rate(w.neighbours_start, w.g_start, p.m, w.v_half, n, w.origin_start, w.image_start,
                 w.heating);
   add_work_rate(w.neighbours, r.g, p.m, w.v_half, n, p.origin, p.image, w.heating);
+  for (std::size_t a = 0; any_held && a < n; ++a)
+    if (p.held[a])
+      w.held_back.energy += p.m[a] * h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a)
-    p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
+    if (!any_held || !p.held[a])
+      p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
   apply_boundaries(p, w.rates, bc);
   refresh_ghosts(p);
 }

@@ -187,7 +187,7 @@ TEST(Adaptive, PristineMaterialIsRefinedExactlyAheadOfAFlyer) {
     flyer.v[a][0] = 2.0;
     flyer.material[a] = 1;
   }
-  coupling::append(p, flyer);
+  sph::append(p, flyer);
   for (std::size_t a = 0; a < p.n_real; ++a) p.id[a] = a;
   p.next_id = p.n_real;
   const auto pristine = coupling::pristine_state_of(p);

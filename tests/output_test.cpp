@@ -101,16 +101,14 @@ TEST(Output, ADirectoryHoldsOneRun) {
 // summary that says "interrupted"; the restart then continues to the same bytes as a run that
 // was never stopped. 2D and reactive, so that the re-sort along the curve (every 100 steps),
 // the ghosts, the rest region and the burn's history all cross the checkpoint.
-TEST(Output, InterruptedRunRestartsToTheSameBytes) {
-  const std::vector<std::string> sets = {
-      "scene.kind=\"flyer_2d\"", "flyer.width_um=200", "pellet.width_mm=0.3", "pellet.length_mm=0.15",
-      "resolution.d_over_dx=5",  "time.end_us=0.1",    "reaction.enabled=true",
-      "output.snapshot_interval_us=0.01", "threads=2", "gauges.positions_mm=[0.02, 0.1]"};
-  const std::string whole = test::fresh_dir("restart_whole"), cut = test::fresh_dir("restart_cut");
+// Runs the inert deck with `sets` whole, then stopped by a signal after its first step and
+// restarted; the two leave the same bytes. Returns the two directories.
+std::pair<std::string, std::string> interrupt_and_restart(const std::vector<std::string>& sets, const std::string& name) {
+  const std::string whole = test::fresh_dir(name + "_whole"), cut = test::fresh_dir(name + "_cut");
   const auto deck = deck::Deck::parse(test::kInertDeck, "test deck", sets);
   const auto ref = run_simulation(deck, whole, nullptr);
-  ASSERT_EQ(ref.exit_code, 0) << ref.exit;
-  ASSERT_GT(ref.steps, 120);  // the continued part re-sorts at least once
+  EXPECT_EQ(ref.exit_code, 0) << ref.exit;
+  EXPECT_GT(ref.steps, 120);  // the continued part re-sorts at least once
 
   request_stop(SIGTERM);
   const auto stopped = run_simulation(deck, cut, nullptr);
@@ -119,15 +117,42 @@ TEST(Output, InterruptedRunRestartsToTheSameBytes) {
   EXPECT_EQ(stopped.exit, "interrupted");
   EXPECT_EQ(stopped.steps, 1);
   EXPECT_NE(test::read_file(cut + "/summary.json").find("\"exit\": \"interrupted\""), std::string::npos);
-  ASSERT_TRUE(fs::exists(cut + "/checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(cut + "/checkpoint.bin"));
 
   RunOptions restart;
   restart.restart = true;
   const auto continued = run_simulation(deck, cut, nullptr, restart);
-  ASSERT_EQ(continued.exit_code, 0) << continued.exit;
+  EXPECT_EQ(continued.exit_code, 0) << continued.exit;
   EXPECT_EQ(continued.steps, ref.steps);
   expect_same_run(whole, cut);
   EXPECT_FALSE(fs::exists(cut + "/checkpoint.bin"));  // a complete run needs none
+  return {whole, cut};
+}
+
+TEST(Output, InterruptedRunRestartsToTheSameBytes) {
+  interrupt_and_restart({"scene.kind=\"flyer_2d\"", "flyer.width_um=200", "pellet.width_mm=0.3", "pellet.length_mm=0.15",
+                         "resolution.d_over_dx=5", "time.end_us=0.1", "reaction.enabled=true",
+                         "output.snapshot_interval_us=0.01", "threads=2", "gauges.positions_mm=[0.02, 0.1]"},
+                        "restart");
+}
+
+// The moving domain's state crosses the checkpoint too: the reserve, the boundaries, the
+// front's history (domain.csv) and the ledger, which ends the same.
+TEST(Output, InterruptedRunWithOpenBoundariesRestartsToTheSameBytes) {
+  const auto [whole, cut] = interrupt_and_restart(
+      {"scene.kind=\"flyer_2d\"", "flyer.width_um=200", "pellet.width_mm=0.6", "pellet.length_mm=0.3",
+       "resolution.d_over_dx=5", "time.end_us=0.06", "reaction.enabled=true", "resolution.mode=standard",
+       "output.snapshot_interval_us=0.01", "gauges.positions_mm=[0.02, 0.1]", "domain.inflow=tracked",
+       "domain.outflow=behind_front", "domain.outflow_distance_um=60"},
+      "restart_domain");
+  auto ledger = [](const std::string& dir) {
+    const std::string s = test::read_file(dir + "/summary.json");
+    const auto at = s.find("\"open_domain\"");
+    return at == std::string::npos ? std::string() : s.substr(at, s.find("\"exit\"") - at);
+  };
+  ASSERT_FALSE(ledger(whole).empty());
+  EXPECT_EQ(ledger(cut), ledger(whole));
+  EXPECT_NE(ledger(whole).find("\"cuts\": "), std::string::npos);
 }
 
 TEST(Output, RestartRefusesAnotherDeck) {

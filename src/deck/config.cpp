@@ -148,6 +148,38 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
     bad(d, "resolution.burn_high", fmt::format("above resolution.burn_low ({:g})", c.burn_low), fmt::format("{:g}", c.burn_high));
 }
 
+// domain.inflow and domain.outflow, and the keys that only they use.
+void read_open_domain(const deck::Deck& d, RunConfig& c) {
+  using O = RunConfig::OpenDomain;
+  auto& o = c.domain;
+  const std::string& inflow = d.string("domain.inflow");
+  const std::string& outflow = d.string("domain.outflow");
+  o.inflow = inflow == "tracked" ? O::Inflow::tracked : inflow == "prescribed" ? O::Inflow::prescribed : O::Inflow::off;
+  o.outflow = outflow == "behind_inflow" ? O::Outflow::behind_inflow
+              : outflow == "behind_front" ? O::Outflow::behind_front
+                                          : O::Outflow::off;
+  auto only_with = [&d](const char* key, bool used, const std::string& when) {
+    if (d.has(key) && !used) bad(d, key, "no value unless " + when, "a value");
+  };
+  only_with("domain.inflow_speed_km_s", o.inflow == O::Inflow::prescribed, "domain.inflow = \"prescribed\"");
+  only_with("domain.lead_um", o.inflow != O::Inflow::off, "domain.inflow is tracked or prescribed");
+  only_with("domain.outflow_distance_um", o.outflow != O::Outflow::off, "domain.outflow is set");
+  if (!o.active()) return;
+  if (is_gas_scene(c.scene.kind))
+    bad(d, o.inflow != O::Inflow::off ? "domain.inflow" : "domain.outflow", "\"off\" in a gas scene (the open boundaries are the pellet's)",
+        "\"" + (o.inflow != O::Inflow::off ? inflow : outflow) + "\"");
+  if (o.outflow == O::Outflow::behind_inflow && o.inflow == O::Inflow::off)
+    bad(d, "domain.outflow", "behind_front or off without an inflow boundary (domain.inflow = \"off\")", "\"behind_inflow\"");
+  if (o.inflow == O::Inflow::prescribed) {
+    if (!d.has("domain.inflow_speed_km_s"))
+      bad(d, "domain.inflow_speed_km_s", "a speed (km/s) with domain.inflow = \"prescribed\"", "none (missing)");
+    o.speed = d.number("domain.inflow_speed_km_s");
+  }
+  o.lead = d.has("domain.lead_um") ? d.number("domain.lead_um") * 1e-3 : 0.0;
+  o.front_threshold = d.number("domain.front_threshold");
+  if (d.has("domain.outflow_distance_um")) o.outflow_distance = d.number("domain.outflow_distance_um") * 1e-3;
+}
+
 }  // namespace
 
 RunConfig make_config(const deck::Deck& d) {
@@ -263,6 +295,7 @@ RunConfig make_config(const deck::Deck& d) {
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.checkpoint_interval_s = d.number("output.checkpoint_interval_s");
   read_resolution_mode(d, c);
+  read_open_domain(d, c);
   c.threads = static_cast<int>(d.integer("threads"));
   c.sph.tensile.enabled = d.boolean("sph.tensile_correction");
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");

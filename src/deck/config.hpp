@@ -98,6 +98,16 @@ struct RunConfig {
   int levels = 0;               // zoned, grid, ahead: log2(d_over_dx / base_d_over_dx)
   double quiet_pressure = 0;    // GPa; 0: released material is not quiet
   double burn_low = 1e-4, burn_high = 0.99;
+  // section 6.2's moving domain (domain.inflow, domain.outflow)
+  struct OpenDomain {
+    enum class Inflow { off, tracked, prescribed } inflow = Inflow::off;
+    enum class Outflow { off, behind_inflow, behind_front } outflow = Outflow::off;
+    double speed = 0;            // mm/us, prescribed
+    double lead = 0;             // mm
+    double front_threshold = 0.01;
+    double outflow_distance = 0.8;  // mm
+    bool active() const { return inflow != Inflow::off || outflow != Outflow::off; }
+  } domain;
   int threads = 1;
 };
 

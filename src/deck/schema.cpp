@@ -43,6 +43,33 @@ std::vector<KeySpec> make_schema() {
                      "the transverse boundaries: free surfaces, or periodic (flyer and pellet "
                      "both as wide as pellet.width_mm: a 2D/3D slice of the 1D problem)"));
 
+  s.push_back(choice("domain.inflow", "off", {"off", "tracked", "prescribed"},
+                     "open boundaries on the pellet's far face and (2D/3D) its lateral faces, "
+                     "section 6.2: the pellet beyond them exists only as its rest state and "
+                     "enters through a held buffer; tracked: they keep domain.lead_um ahead of "
+                     "the shock front found each step; prescribed: they start domain.lead_um "
+                     "ahead of the impact face and the flyer's edge and move at "
+                     "domain.inflow_speed_km_s; off: the whole pellet is simulated"));
+  s.push_back({"domain.inflow_speed_km_s", Type::number, std::nullopt, false, 0, 20, true, {},
+               "the prescribed inflow boundaries' speed (km/s); required with domain.inflow = "
+               "prescribed"});
+  s.push_back({"domain.lead_um", Type::number, std::nullopt, false, 0, 1e5, true, {},
+               "how far the inflow boundaries stay ahead of the front (um); unset: 6 h, the "
+               "kernel's reach (2 h) of the front's toe, of the buffer and of the travel "
+               "between updates"});
+  s.push_back(num("domain.front_threshold", 0.01, 0, 10,
+                  "the shock front: the foremost pellet particle whose compression -h div v / "
+                  "c exceeds this (with domain.inflow = tracked or domain.outflow = "
+                  "behind_front)", true));
+  s.push_back(choice("domain.outflow", "off", {"off", "behind_inflow", "behind_front"},
+                     "an outflow boundary across the flight axis, domain.outflow_distance_um "
+                     "behind the inflow boundary (the report's) or behind the tracked front: "
+                     "material behind it is held in its state (its pressure stays) and removed "
+                     "once a buffer deep"));
+  s.push_back({"domain.outflow_distance_um", Type::number, std::nullopt, false, 0, 1e5, true, {},
+               "the outflow boundary's distance behind the inflow boundary or the front (um); "
+               "unset: 800, the report's"});
+
   s.push_back(choice("flyer.material", "kapton", {"kapton"}, "flyer material"));
   s.push_back({"flyer.thickness_um", Type::number, std::nullopt, false, 0, 1e5, true, {},
                "flyer thickness d (um); required in a flyer scene"});

@@ -63,6 +63,14 @@ double arrival_or_throw(const std::vector<double>& t, const std::vector<double>&
   return ta;
 }
 
+// The largest sample, NaN (outside the domain) left out; -infinity when there is none.
+double peak_of(const std::vector<double>& P) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (double x : P)
+    if (x > m) m = x;
+  return m;
+}
+
 GaugeError compare_gauge(const std::string& name, const std::vector<double>& t_test,
                          const std::vector<double>& P_test, double peak_test,
                          const std::vector<double>& t_ref, const std::vector<double>& P_ref,
@@ -78,8 +86,9 @@ GaugeError compare_gauge(const std::string& name, const std::vector<double>& t_t
   // Eq. 3.2 over the test run's own samples in [t_s, t_end]; the reference is resampled.
   double num = 0, den = 0;
   for (std::size_t k = 0; k < t_test.size(); ++k) {
-    if (t_test[k] < g.t_test || t_test[k] > opt.t_end) continue;
+    if (t_test[k] < g.t_test || t_test[k] > opt.t_end || std::isnan(P_test[k])) continue;
     const double r = interpolate(t_ref, P_ref, t_test[k]);
+    if (std::isnan(r)) continue;  // samples where either gauge was outside its domain
     num += (r - P_test[k]) * (r - P_test[k]);
     den += r * r;
   }
@@ -93,8 +102,8 @@ GaugeError compare_gauge(const std::string& name, const std::vector<double>& t_t
   g.e_a = std::sqrt(num / den);
 
   // Eq. 3.3; the reference reached P_trig, so its peak is positive when P_trig is.
-  g.P_max_test = std::max(peak_test, *std::max_element(P_test.begin(), P_test.end()));
-  g.P_max_ref = std::max(peak_ref, *std::max_element(P_ref.begin(), P_ref.end()));
+  g.P_max_test = std::max(peak_test, peak_of(P_test));
+  g.P_max_ref = std::max(peak_ref, peak_of(P_ref));
   g.e_M = std::abs(g.P_max_ref - g.P_max_test) / g.P_max_ref;
   return g;
 }
@@ -174,8 +183,9 @@ GaugeTable read_run_gauges(const std::string& dir) {
 
 double arrival_time(const std::vector<double>& t, const std::vector<double>& P, double P_trig) {
   for (std::size_t k = 0; k < t.size(); ++k) {
-    if (P[k] < P_trig) continue;
-    if (k == 0) return t[0];  // already shocked at the first sample: nothing to interpolate
+    if (!(P[k] >= P_trig)) continue;  // NaN: the gauge's material was not in the domain
+    // Already shocked at the first sample (or the first in the domain): nothing to interpolate.
+    if (k == 0 || std::isnan(P[k - 1])) return t[k];
     // P[k-1] < P_trig <= P[k], so the denominator is positive.
     const double f = (P_trig - P[k - 1]) / (P[k] - P[k - 1]);
     return t[k - 1] + f * (t[k] - t[k - 1]);

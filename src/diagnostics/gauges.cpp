@@ -21,6 +21,13 @@ Gauges::Gauges(std::vector<double> depths_mm, double interval_us, bool follow_ma
       P_max_(depth_.size()),
       running_max_(depth_.size(), -std::numeric_limits<double>::infinity()) {}
 
+// Ghosts are held where their origins are.
+template <int D>
+bool held(const sph::ParticleSet<D>& p, std::size_t b) {
+  if (p.held.empty()) return false;
+  return b < p.n_real ? p.held[b] != 0 : p.held[p.origin[b - p.n_real]] != 0;
+}
+
 template <int D>
 Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
   using K = sph::Wendland<D>;
@@ -30,7 +37,8 @@ Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
   at[0] = x;
   for (std::size_t b = 0; b < p.size(); ++b) {
     const double reach = 2.0 * p.h[b];
-    if (p.material[b] != pellet_ || std::abs(p.x[b][0] - x) >= reach) continue;
+    // Held particles (an open boundary's buffer) are outside the computed domain.
+    if (p.material[b] != pellet_ || std::abs(p.x[b][0] - x) >= reach || held(p, b)) continue;
     const double r = (p.x[b] - at).norm();
     if (r >= reach) continue;
     const double w = p.m[b] / p.rho[b] * K::value(r, p.h[b]);

@@ -18,6 +18,7 @@
 #include "src/driver/checkpoint.hpp"
 #include "src/driver/estimate.hpp"
 #include "src/driver/interrupt.hpp"
+#include "src/driver/moving_domain.hpp"
 #include "src/driver/observers.hpp"
 #include "src/driver/adaptive_stage.hpp"
 #include "src/driver/regularisation_stage.hpp"
@@ -60,7 +61,9 @@ std::string gauge_report(const diagnostics::Gauges& g, const std::vector<double>
   for (std::size_t k = 0; k < depths.size(); ++k) {
     const auto& P = g.pressures()[k];
     const double arrival = diagnostics::arrival_time(g.times(), P, 1.0);
-    const double peak = P.empty() ? 0.0 : *std::max_element(P.begin(), P.end());
+    double peak = 0.0;  // NaN samples (outside an open domain) left out
+    for (double x : P)
+      if (x > peak) peak = x;
     out += arrival < 0 ? fmt::format("  gauge {:>6g} mm: no shock (P < 1 GPa), peak {:.3f} GPa\n",
                                      depths[k], peak)
                        : fmt::format("  gauge {:>6g} mm: shock at {:.4f} us, peak {:.3f} GPa\n",
@@ -204,6 +207,26 @@ AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunCon
   return raw;
 }
 
+// The open boundaries of the deck's domain.inflow and domain.outflow (section 6.2), or null.
+template <int D>
+MovingDomain<D>* add_open_domain(Simulation<D>& sim, const RunConfig& cfg,
+                                 std::function<void(const std::string&)> log) {
+  if (!cfg.domain.active()) return nullptr;
+  const auto& s = cfg.scene;
+  DomainGeometry g;
+  g.pellet = kPelletMaterial;
+  g.materials = sim.materials().size();
+  g.face = {s.pellet_length, 0.5 * s.pellet_width, 0.5 * s.pellet_width};
+  g.start = {0.0, 0.5 * s.width, 0.5 * s.width};
+  g.axes.push_back(0);
+  if (!s.periodic)
+    for (int k = 1; k < D; ++k) g.axes.push_back(k);
+  auto stage = std::make_unique<MovingDomain<D>>(cfg.domain, g, std::move(log));
+  auto* raw = stage.get();
+  sim.add_stage(std::move(stage));
+  return raw;
+}
+
 template <int D>
 RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::string& out_dir,
                      std::FILE* out, const RunOptions& opt) {
@@ -230,6 +253,8 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
 
   if (auto* adaptive = add_resolution_stage(sim, cfg, [&dir](const std::string& l) { dir.log(l); }); adaptive && snaps)
     snaps->add_grid(dir.file("grid"), [adaptive](double t) { return adaptive->grid_snapshot(t); });
+
+  MovingDomain<D>* domain = add_open_domain(sim, cfg, [&dir](const std::string& l) { dir.log(l); });
 
   Totals start;
   double wall_before = 0;
@@ -325,6 +350,13 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   f.drift_mass = relative(end.mass, start.mass, start.mass);
   f.drift_momentum = relative(end.momentum, start.momentum, std::abs(start.momentum));
   f.drift_energy = relative(end.energy, start.energy, start.kinetic);
+  if (domain) {  // the ledger's closure: what left and entered is not drift
+    const auto c = domain->closure(sim);
+    f.drift_mass = relative(c.mass, 0.0, start.mass);
+    f.drift_momentum = relative(c.momentum, 0.0, std::abs(start.momentum));
+    f.drift_energy = relative(c.energy, 0.0, start.kinetic);
+    f.domain = domain->ledger(sim, std::abs(start.momentum), start.kinetic);
+  }
   f.pairing = pairing.all;
   f.pairing_intact = pairing.intact;
   // Skipped particles (at rest) have no closest neighbour: infinity, never the minimum
@@ -344,6 +376,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                                f.drift_momentum, f.drift_energy);
   try {
     if (sim.reaction()) dir.write("front.csv", front_csv(sim.reaction()->front()));
+    if (domain) dir.write("domain.csv", domain->csv());
   } catch (const io::OutputError& e) {
     fail(fmt::format("output failed at the end: {}", e.what()));
   }

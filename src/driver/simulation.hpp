@@ -95,9 +95,17 @@ class Simulation {
   // state. Throws UnphysicalState as a step does.
   void start() {
     for (auto& s : stages_) s->at_start(*this);
+    particles_initial_ = particles_max_ = scene_.particles.n_real;  // as the stages left them
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     started_ = true;
     for (auto* o : observers_) o->started(*this);
+  }
+
+  // A stage changed particle a's state in place: it is no longer known to be at rest (the
+  // next evaluation must not skip it, nor keep its P and c).
+  void touched(std::size_t a) {
+    auto& quiet = work_.rest.quiet;
+    if (a < quiet.size()) quiet[a] = 0;
   }
 
   // After a stage changed the particle set: its rates anew.

@@ -38,6 +38,8 @@ template <int D>
 void archive(io::Archive& a, StepWorkspace<D>& w) {
   a & w.rates & w.neighbours & w.rest & w.dalpha & w.dlambda & w.search.order;
   a & w.sort_interval & w.steps_since_sort & w.since_last_evaluation;
+  for (auto& x : w.held_back.momentum) a & x;
+  a & w.held_back.energy;
 }
 
 }  // namespace ignis::sph

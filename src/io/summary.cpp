@@ -90,6 +90,7 @@ Json summary_json(const deck::Deck& deck, const RunFigures& f) {
   d.set("momentum", f.drift_momentum);
   d.set("energy", f.drift_energy);
   s.set("drift", std::move(d));
+  if (f.domain) s.set("open_domain", *f.domain);
   s.set("exit", f.exit);
   return s;
 }

@@ -1,5 +1,6 @@
 // summary.json of DESIGN.md's run directory, composed from the figures a run gathered.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "src/deck/deck.hpp"
@@ -55,6 +56,7 @@ struct RunFigures {
   double end_closest_over_dx = 0;
   long end_close_particles = 0;
   const ReactionFigures* reaction = nullptr;  // null: an inert run
+  std::optional<Json> domain;  // the open boundaries' ledger (src/driver/moving_domain.hpp)
   std::string exit = "ok";
 };
 

@@ -49,7 +49,7 @@ void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours
   const std::size_t n = p.n_real;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : n_sub_sum, reacting) reduction(max : step_max)
   for (std::size_t a = 0; a < n; ++a) {
-    if (p.material[a] != pellet_) continue;
+    if (p.material[a] != pellet_ || p.is_held(a)) continue;  // a held particle keeps its state
     // Unburnt and not compressed past the ignition threshold: every rate term is zero.
     if (p.F[a] == 0.0 && p.rho[a] <= rho_ignite) continue;
     if (p.F[a] >= 1.0) continue;
@@ -88,7 +88,7 @@ void Reaction::smooth(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbou
   w_sum_.assign(n, 0.0);
   F_sum_.assign(n, 0.0);
   for (std::size_t a = 0; a < n; ++a) {
-    if (p.material[a] != pellet_) continue;
+    if (p.material[a] != pellet_ || p.is_held(a)) continue;
     double w_sum = p.m[a] / p.rho[a] * K::value(0.0, p.h[a]);
     double F_sum = w_sum * p.F[a];
     for (std::uint32_t k = neighbours.offset[a]; k < neighbours.offset[a + 1]; ++k) {
@@ -102,7 +102,7 @@ void Reaction::smooth(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbou
     F_sum_[a] = F_sum;
   }
   for (std::size_t a = 0; a < n; ++a) {
-    if (p.material[a] != pellet_) continue;
+    if (p.material[a] != pellet_ || p.is_held(a)) continue;
     const double smooth = std::min(1.0, F_sum_[a] / w_sum_[a]);
     p.F[a] = std::max(smooth, F_old[a]);
     p.P[a] = materials::mixture_pressure(eos_, p.rho[a], p.e[a], p.F[a]);
