@@ -4,7 +4,7 @@
 # 0.4 us, standard SPH (the report's equal-mass particles): the reference, inflow only and
 # inflow + outflow (0.8 mm behind the inflow boundary, the report's), each with the
 # prescribed boundary (8 km/s from 50 um ahead: faster than any front of this run) and the
-# tracked one (ignis's), and the outflow tracked 0.4 mm behind the front. Run one after the other on an idle machine; the wall times are
+# tracked one (ignis's), and the outflow tracked 0.4 and 0.25 mm behind the front. Run one after the other on an idle machine; the wall times are
 # compared within this one run. Then tools/domain_profiles.py draws the figures.
 #   bash bench/s62_domain.sh [OUT]     (OUT: bench/out/s62)
 set -e
@@ -27,3 +27,4 @@ run inout_prescribed "${prescribed[@]}" --set domain.outflow=behind_inflow
 run inout_tracked --set domain.inflow=tracked --set domain.outflow=behind_inflow
 # ignis's own: the outflow follows the front, 0.4 mm behind it
 run inout_tracked_front400 --set domain.inflow=tracked --set domain.outflow=behind_front --set domain.outflow_distance_um=400
+run inout_tracked_front250 --set domain.inflow=tracked --set domain.outflow=behind_front --set domain.outflow_distance_um=250

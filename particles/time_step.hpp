@@ -172,12 +172,17 @@ void hold(ParticleSet<D>& p, StepWorkspace<D>& w, std::size_t a, bool strength, 
 template <int D>
 void book_held_kick(const ParticleSet<D>& p, const std::vector<Vec<D>>& dv, double half_dt,
                     HeldBack<D>& b) {
+  // Summed apart, then added to the run's totals once (their rounding stays that of a step).
+  Vec<D> momentum = Vec<D>::Zero();
+  double energy = 0;
   for (std::size_t a = 0; a < p.n_real; ++a) {
     if (!p.held[a]) continue;
     const Vec<D> kick = half_dt * dv[a];
-    b.momentum += p.m[a] * kick;
-    b.energy += p.m[a] * p.v[a].dot(kick);
+    momentum += p.m[a] * kick;
+    energy += p.m[a] * p.v[a].dot(kick);
   }
+  b.momentum += momentum;
+  b.energy += energy;
 }
 
 template <int D, class Derive>
@@ -248,9 +253,12 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   add_work_rate(w.neighbours_start, w.g_start, p.m, w.v_half, n, w.origin_start, w.image_start,
                 w.heating);
   add_work_rate(w.neighbours, r.g, p.m, w.v_half, n, p.origin, p.image, w.heating);
-  for (std::size_t a = 0; any_held && a < n; ++a)
-    if (p.held[a])
-      w.held_back.energy += p.m[a] * h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
+  if (any_held) {
+    double heat = 0;
+    for (std::size_t a = 0; a < n; ++a)
+      if (p.held[a]) heat += p.m[a] * h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
+    w.held_back.energy += heat;
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a)
     if (!any_held || !p.held[a])

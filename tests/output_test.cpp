@@ -141,7 +141,7 @@ TEST(Output, InterruptedRunRestartsToTheSameBytes) {
 TEST(Output, InterruptedRunWithOpenBoundariesRestartsToTheSameBytes) {
   const auto [whole, cut] = interrupt_and_restart(
       {"scene.kind=\"flyer_2d\"", "flyer.width_um=200", "pellet.width_mm=0.6", "pellet.length_mm=0.3",
-       "resolution.d_over_dx=5", "time.end_us=0.06", "reaction.enabled=true", "resolution.mode=standard",
+       "resolution.d_over_dx=5", "time.end_us=0.08", "reaction.enabled=true", "resolution.mode=standard",
        "output.snapshot_interval_us=0.01", "gauges.positions_mm=[0.02, 0.1]", "domain.inflow=tracked",
        "domain.outflow=behind_front", "domain.outflow_distance_um=60"},
       "restart_domain");
@@ -152,6 +152,7 @@ TEST(Output, InterruptedRunWithOpenBoundariesRestartsToTheSameBytes) {
   };
   ASSERT_FALSE(ledger(whole).empty());
   EXPECT_EQ(ledger(cut), ledger(whole));
+  EXPECT_EQ(ledger(whole).find("\"cuts\": 0,"), std::string::npos);  // material left
   EXPECT_NE(ledger(whole).find("\"cuts\": "), std::string::npos);
 }
 

@@ -107,11 +107,12 @@ struct DomainSample {
   std::array<double, 3> front{}, inflow{};
   double speed = 0, outflow = 0;
   double particles = 0;
+  double closure_momentum = 0, closure_energy = 0;  // the ledger's, absolute
   template <class A>
   void archive(A& a) {
     for (auto& x : front) a & x;
     for (auto& x : inflow) a & x;
-    a & t & speed & outflow & particles;
+    a & t & speed & outflow & particles & closure_momentum & closure_energy;
   }
 };
 
@@ -199,8 +200,10 @@ struct MovingDomain : Stage<D> {
   void before_step(Simulation<D>& sim) override {
     auto& p = sim.particles();
     const auto& r = sim.work().rates;
+    // The front never passes the pellet's faces: material compressed beyond them (products
+    // breaking out of the far face) is no longer the shock in the pellet.
     for (int k = 0; k < D; ++k)
-      front[k] = std::max(front[k], foremost_compression<D>(p, r, geo.pellet, k, cfg.front_threshold));
+      front[k] = std::min(geo.face[k], std::max(front[k], foremost_compression<D>(p, r, geo.pellet, k, cfg.front_threshold)));
     if (inflow()) {
       for (int k : geo.axes) {
         if (boundary[k] == inf) continue;
@@ -235,12 +238,12 @@ struct MovingDomain : Stage<D> {
     for (int k = 1; k < D; ++k) out += fmt::format(",front_{}_mm", "yz"[k - 1]);
     out += ",inflow_x_mm";
     for (int k = 1; k < D; ++k) out += fmt::format(",inflow_{}_mm", "yz"[k - 1]);
-    out += ",outflow_x_mm,particles\n";
+    out += ",outflow_x_mm,particles,closure_momentum,closure_energy\n";
     for (const auto& s : samples) {
       out += fmt::format("{},{},{}", s.t, s.front[0], s.speed);
       for (int k = 1; k < D; ++k) out += fmt::format(",{}", s.front[k]);
       for (int k = 0; k < D; ++k) out += fmt::format(",{}", s.inflow[k]);
-      out += fmt::format(",{},{}\n", s.outflow, s.particles);
+      out += fmt::format(",{},{},{},{}\n", s.outflow, s.particles, s.closure_momentum, s.closure_energy);
     }
     return out;
   }
@@ -377,6 +380,9 @@ struct MovingDomain : Stage<D> {
       if (p.held[a] == outflow_buffer) order.push_back(a);
     if (order.empty()) return;
     std::sort(order.begin(), order.end(), [&p](std::uint32_t a, std::uint32_t b) { return p.x[a][0] > p.x[b][0]; });
+    // This step's changes are summed apart and added once: a run adds ~1e7 of them, and
+    // added one by one to the run's total their rounding grew the ledger's closure to 1e-9.
+    double momentum = 0, energy = 0;
     for (std::uint32_t a : order) {
       sph::Vec<D> sum = sph::Vec<D>::Zero();
       double w_sum = 0;
@@ -391,10 +397,12 @@ struct MovingDomain : Stage<D> {
       const sph::Vec<D> v = sum / w_sum;
       if (v == p.v[a]) continue;
       sim.touched(a);
-      supplied.momentum += p.m[a] * (v[0] - p.v[a][0]);
-      supplied.energy += 0.5 * p.m[a] * (v.squaredNorm() - p.v[a].squaredNorm());
+      momentum += p.m[a] * (v[0] - p.v[a][0]);
+      energy += 0.5 * p.m[a] * (v.squaredNorm() - p.v[a].squaredNorm());
       p.v[a] = v;
     }
+    supplied.momentum += momentum;
+    supplied.energy += energy;
     sph::refresh_ghosts(p);
   }
 
@@ -410,7 +418,10 @@ struct MovingDomain : Stage<D> {
     stopped_unreleased = false;
     for (int k : geo.axes) released[k] = boundary[k] < inf ? boundary[k] + buffer + chunk : inf;
     std::vector<std::uint32_t> enter, stay;
-    for (std::uint32_t a = 0; a < reserve.n_real; ++a) (beyond_released(reserve.x[a]) ? stay : enter).push_back(a);
+    // Material behind the outflow boundary never enters (it stays in the reserve, at rest).
+    const double behind = outflow - buffer;
+    for (std::uint32_t a = 0; a < reserve.n_real; ++a)
+      (beyond_released(reserve.x[a]) || reserve.x[a][0] < behind ? stay : enter).push_back(a);
     if (enter.empty()) return false;
     const sph::ParticleSet<D> in = sph::subset(reserve, enter);
     added += budget_of(in, geo.materials, [](std::size_t) { return true; });
@@ -447,6 +458,9 @@ struct MovingDomain : Stage<D> {
     }
     s.outflow = outflow;
     s.particles = static_cast<double>(sim.particles().n_real);
+    const Closure c = closure(sim);
+    s.closure_momentum = c.momentum;
+    s.closure_energy = c.energy;
     // The front's speed: the least-squares slope over the last `speed_window` (the front
     // moves by whole particles: from one row to the next it jumps).
     double n = 1, st = s.t, sx = s.front[0], stt = s.t * s.t, stx = s.t * s.front[0];
