@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "particles/ghosts.hpp"
 #include "particles/neighbours.hpp"
@@ -185,9 +186,28 @@ void book_held_kick(const ParticleSet<D>& p, const std::vector<Vec<D>>& dv, doub
   b.energy += energy;
 }
 
-template <int D, class Derive>
+// Particles that `insert` appended after the drift, before the step's evaluation (an open
+// boundary's buffer, held): their half-step state is their state, and they had no rates at
+// the step's start.
+template <int D>
+void admit_held(ParticleSet<D>& p, StepWorkspace<D>& w, std::size_t from, bool strength) {
+  const std::size_t n = p.n_real;
+  w.v_half.resize(n);
+  for (auto* a : {&w.rho_half, &w.e_half, &w.alpha_half, &w.lambda_half}) a->resize(n);
+  if (strength) w.S_half.resize(n);
+  w.conduction_start.resize(n, 0.0);
+  for (std::size_t a = from; a < n; ++a) {
+    if (!p.is_held(a)) throw std::logic_error("advance: a particle inserted before the evaluation is not held");
+    hold(p, w, a, strength, 0.0);
+  }
+}
+
+// One step. `insert(p)`, called after the drift with the ghosts dropped, may append held
+// particles (returning whether it did): they join the step's evaluation, so that adding
+// them needs no evaluation of its own.
+template <int D, class Derive, class Insert>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
-             const Boundaries<D>& bc, double dt, Derive&& derive) {
+             const Boundaries<D>& bc, double dt, Derive&& derive, Insert&& insert) {
   if (w.sort_interval > 0 && ++w.steps_since_sort >= w.sort_interval)
     sort_and_evaluate(p, w, prm, bc, derive);
   const std::size_t n = p.n_real;
@@ -231,6 +251,8 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     }
   }
   w.since_last_evaluation = dt;
+  p.drop_ghosts();
+  if (insert(p)) admit_held(p, w, n, strength);
   evaluate(p, w, prm, bc, derive);
   if (any_held) book_held_kick(p, r.dv, h, w.held_back);
 #pragma omp parallel for schedule(static)
@@ -249,13 +271,13 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     if (strength) update_deviator(p, a, w.S_half[a], r.dS[a], h, prm, true);
     w.v_half[a] = 0.5 * (w.v_start[a] + p.v[a]);  // now the time-centred velocity
   }
-  w.heating.assign(n, 0.0);
+  w.heating.assign(p.n_real, 0.0);
   add_work_rate(w.neighbours_start, w.g_start, p.m, w.v_half, n, w.origin_start, w.image_start,
                 w.heating);
-  add_work_rate(w.neighbours, r.g, p.m, w.v_half, n, p.origin, p.image, w.heating);
+  add_work_rate(w.neighbours, r.g, p.m, w.v_half, p.n_real, p.origin, p.image, w.heating);
   if (any_held) {
     double heat = 0;
-    for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t a = 0; a < p.n_real; ++a)
       if (p.held[a]) heat += p.m[a] * h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
     w.held_back.energy += heat;
   }
@@ -265,6 +287,12 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
       p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
   apply_boundaries(p, w.rates, bc);
   refresh_ghosts(p);
+}
+
+template <int D, class Derive>
+void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
+             const Boundaries<D>& bc, double dt, Derive&& derive) {
+  advance(p, w, prm, bc, dt, derive, [](ParticleSet<D>&) { return false; });
 }
 
 }  // namespace ignis::sph

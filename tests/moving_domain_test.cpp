@@ -94,9 +94,10 @@ TEST(MovingDomain, ABoundaryThatNeverMovesIsTheClosedDomain) {
 // the material between the front and the tracked boundary moves as in the closed domain
 // (whose far face is 2.5 mm away). What moves there is the SPH front's own precursor,
 // falling by ~2.6 per particle ahead of the front's toe: 1.6e-2 mm/us at the toe, 2e-7 at
-// the boundary 6 h ahead, where the held particles stop it. Measured: differences 6e-5 of
-// the closed run's velocity near the toe (the rates re-evaluated at each release) and 7e-8
-// mm/us at the boundary; allowed 1e-4 of it plus 1e-6 mm/us, four orders below a free edge.
+// the boundary 6 h ahead, where the held particles stop it; the difference that makes is
+// at most 7e-8 mm/us (measured), allowed 2e-7 plus 1e-5 of the closed run's velocity, five
+// orders below a free edge. (Releasing the reserve between steps and re-evaluating made it
+// 1e-6 at the toe: the reserve now enters inside a step, in its evaluation.)
 TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
   const std::string a = test::fresh_dir("at_rest_ref"), b = test::fresh_dir("at_rest");
   const std::vector<std::string> sets = {"time.end_us=0.1", "pellet.initial_state=zero_energy"};
@@ -129,7 +130,7 @@ TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
     } else if (x[3 * k] > x_front) {
       ++ahead;
       const double v_closed = closed.at(id[k]);
-      EXPECT_LE(std::abs(v[3 * k] - v_closed), 1e-4 * std::abs(v_closed) + 1e-6) << "x = " << x[3 * k];
+      EXPECT_LE(std::abs(v[3 * k] - v_closed), 1e-5 * std::abs(v_closed) + 2e-7) << "x = " << x[3 * k];
     }
   }
   EXPECT_GT(ahead, 10u);
@@ -142,8 +143,8 @@ TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
 // 0.2 and 0.3 mm (arrival times at 1 GPa in the same run, 3.39 mm/us): fitted over
 // 0.02-0.1 us, measured within 0.2 %, allowed 1 %; domain.csv's last speed, fitted over
 // 20 ns of a front that moves by whole particles (14 of them here), allowed 3 %. The gauges see
-// what the closed domain's see: peaks within 0.5 %, arrivals within 0.1 ns (each release of
-// the reserve re-evaluates the rates at the step's end state, a round-off-sized change).
+// what the closed domain's see: peaks within 0.5 %, arrivals within 0.1 ns (all that differs
+// is the precursor the held boundary stops, 1e-7 of the front's velocity).
 TEST(MovingDomain, ATrackedBoundaryStaysAtItsLeadOnASteadyShock) {
   const std::string a = test::fresh_dir("tracked_ref"), b = test::fresh_dir("tracked");
   const std::vector<std::string> sets = {"time.end_us=0.1", "output.snapshots=false", "resolution.d_over_dx=40"};
@@ -281,4 +282,25 @@ TEST(MovingDomain, WorksWithAdaptiveResolution) {
   }
   const std::string closure = json_object(test::read_file(b + "/summary.json"), "closure");
   for (const char* k : {"mass", "momentum", "energy"}) EXPECT_LT(std::abs(json_number(closure, k)), 1e-11) << k;
+}
+
+// A prescribed boundary slower than the shock (1 km/s against 3.4 mm/us) is caught: the
+// held buffer would reflect the shock, so the run stops (exit 2) naming the keys. A lead
+// shorter than the buffer (the front's kernel would reach the held particles) and an outflow
+// plane within two buffers of the front are refused.
+TEST(MovingDomain, AShockThatCatchesTheBoundaryStopsTheRun) {
+  const auto caught = test::run_deck(kLongPellet, {"time.end_us=0.1", "domain.inflow=prescribed",
+                                                   "domain.inflow_speed_km_s=1"}, test::fresh_dir("caught"));
+  EXPECT_EQ(caught.exit_code, 2);
+  EXPECT_NE(caught.exit.find("the shock reached the held inflow buffer"), std::string::npos) << caught.exit;
+  EXPECT_NE(caught.exit.find("domain.inflow_speed_km_s"), std::string::npos) << caught.exit;
+  const auto short_lead = test::run_deck(kLongPellet, {"time.end_us=0.1", "domain.inflow=tracked", "domain.lead_um=20"},
+                                         test::fresh_dir("short_lead"));
+  EXPECT_EQ(short_lead.exit_code, 2);
+  EXPECT_NE(short_lead.exit.find("'domain.lead_um'"), std::string::npos) << short_lead.exit;
+  const auto close_cut = test::run_deck(kLongPellet, {"time.end_us=0.1", "domain.outflow=behind_front",
+                                                      "domain.outflow_distance_um=50"}, test::fresh_dir("close_cut"));
+  EXPECT_EQ(close_cut.exit_code, 2);
+  EXPECT_NE(close_cut.exit.find("'domain.outflow_distance_um'"), std::string::npos) << close_cut.exit;
+  EXPECT_EQ(test::read_file(test::fresh_dir("close_cut") + "/summary.json").find("open_domain"), std::string::npos);
 }

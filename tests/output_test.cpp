@@ -143,7 +143,7 @@ TEST(Output, InterruptedRunWithOpenBoundariesRestartsToTheSameBytes) {
       {"scene.kind=\"flyer_2d\"", "flyer.width_um=200", "pellet.width_mm=0.6", "pellet.length_mm=0.3",
        "resolution.d_over_dx=5", "time.end_us=0.08", "reaction.enabled=true", "resolution.mode=standard",
        "output.snapshot_interval_us=0.01", "gauges.positions_mm=[0.02, 0.1]", "domain.inflow=tracked",
-       "domain.outflow=behind_front", "domain.outflow_distance_um=60"},
+       "domain.outflow=behind_front", "domain.outflow_distance_um=100"},
       "restart_domain");
   auto ledger = [](const std::string& dir) {
     const std::string s = test::read_file(dir + "/summary.json");

@@ -124,7 +124,8 @@ def main():
             ref_mean = np.mean(F[0][both]) if both.any() else np.nan
             mean = np.mean(np.abs(F[j][both] - F[0][both])) / ref_mean if ref_mean > 0 else np.nan
             worst = np.max(np.abs(F[j][both] - F[0][both])) if both.any() else np.nan
-            errors[name].append((mean, worst))
+            span = (centres[both].min(), centres[both].max()) if both.any() else (np.nan, np.nan)
+            errors[name].append((mean, worst, span))
     top.set_ylabel(f"P at {a.pressure_at} us (GPa)")
     bottom.set_ylabel(f"F at {a.burn_at} us")
     bottom.set_xlabel("x (mm)")
@@ -133,13 +134,13 @@ def main():
     fig.savefig(a.out + "_profiles.png", dpi=120)
 
     ref_wall = ref_sum["wall_s"]
-    head = " | ".join(f"F error (mean; max), y = {y} mm" for y in lines)
+    head = " | ".join(f"F error at {a.burn_at} us (mean; max; x compared), y = {y} mm" for y in lines)
     print(f"| run | wall (s) | share of the reference's | particles, time mean | {head} |")
     print("|---|---|---|---|" + "---|" * len(lines))
     print(f"| {names[0]} | {ref_wall:.1f} | 1 | {ref_sum['particles']['time_mean']:.0f} |" + " – |" * len(lines))
     for run, name in zip(runs[1:], names[1:]):
         s = summary(run)
-        errs = " | ".join(f"{100 * e:.2f} %; {w:.3f}" for e, w in errors[name])
+        errs = " | ".join(f"{100 * e:.2f} %; {w:.3f} ({lo:.2f}-{hi:.2f} mm)" for e, w, (lo, hi) in errors[name])
         print(f"| {name} | {s['wall_s']:.1f} | {s['wall_s'] / ref_wall:.2f} | {s['particles']['time_mean']:.0f} | {errs} |")
 
 

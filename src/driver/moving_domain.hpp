@@ -6,8 +6,9 @@
 // particles in that state (ParticleSet::held: evaluated, not integrated), so that no
 // particle inside sees the missing material: the boundary sends no wave in, also where the
 // pellet at rest is not at P = 0 (PHYSICS-NOTES). The reserve is released into the buffer a
-// chunk at a time (each release re-evaluates the rates once), and the boundary stops at the
-// pellet's real face.
+// chunk at a time, inside a step before its evaluation (Stage::insert_held): no evaluation
+// of its own, so the run inside is the closed domain's but for what the boundary holds.
+// The boundary stops at the pellet's real face.
 //
 // The boundary's speed is prescribed (the report's) or tracked: it stays `lead` ahead of the
 // shock front, the foremost pellet particle whose compression -h div v / c exceeds a
@@ -42,6 +43,7 @@
 #include "particles/ghosts.hpp"
 #include "particles/kernel.hpp"
 #include "src/deck/config.hpp"
+#include "src/driver/observers.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/json.hpp"
 
@@ -136,7 +138,6 @@ struct MovingDomain : Stage<D> {
   DomainGeometry geo;
   std::function<void(const std::string&)> log;
   double lead = 0, buffer = 0, chunk = 0, spacing = 0;
-  std::array<std::uint8_t, 3> overrun{};  // the front reached the boundary of that axis
   double sample_interval = 1e-3;  // us between rows of domain.csv
   double speed_window = 0.02;     // us over which the front's speed is fitted
 
@@ -151,6 +152,8 @@ struct MovingDomain : Stage<D> {
   double next_sample = 0;
   long releases = 0, cuts = 0;
   bool stopped_unreleased = false;  // a boundary stopped at a face since the last release
+  bool ready = false;               // at_start is done: the ledger has its start
+  bool release_pending = false;     // a chunk of the reserve enters in the next step
 
   MovingDomain(const RunConfig::OpenDomain& c, DomainGeometry g, std::function<void(const std::string&)> l)
       : cfg(c), geo(std::move(g)), log(std::move(l)) {
@@ -166,14 +169,29 @@ struct MovingDomain : Stage<D> {
     p.drop_ghosts();
     p.held.assign(p.n_real, free);
     // The pellet's coarsest particles (after any zoning) set the buffer and the lead.
-    double h = 0;
+    double h = 0, h_fine = std::numeric_limits<double>::infinity(), spacing_fine = h_fine;
     for (std::size_t a = 0; a < p.n_real; ++a) {
       if (p.material[a] != geo.pellet) continue;
+      const double s = std::pow(p.m[a] / p.rho[a], 1.0 / D);
       h = std::max(h, p.h[a]);
-      spacing = std::max(spacing, std::pow(p.m[a] / p.rho[a], 1.0 / D));
+      spacing = std::max(spacing, s);
+      h_fine = std::min(h_fine, p.h[a]);
+      spacing_fine = std::min(spacing_fine, s);
     }
     buffer = 2.0 * h + spacing;
     lead = cfg.lead > 0 ? cfg.lead : 6.0 * h;
+    if (inflow() && lead < buffer)
+      throw std::runtime_error(fmt::format(
+          "key 'domain.lead_um': expected at least the buffer's depth, 2 h + one spacing = {:.4g} um (the "
+          "front's kernel would reach the held particles), got {:g}", buffer * 1e3, lead * 1e3));
+    // The outflow plane at least two buffers of the finest particles (the shocked ones, in
+    // mode ahead) behind the front: the SPH shock is 3-4 h wide.
+    const double closest = 2.0 * (2.0 * h_fine + spacing_fine) + (cfg.outflow == Outflow::behind_inflow ? lead : 0.0);
+    if (cfg.outflow != Outflow::off && cfg.outflow_distance < closest)
+      throw std::runtime_error(fmt::format(
+          "key 'domain.outflow_distance_um': expected at least {:.4g} um (two buffers of 2 h + one spacing of the finest particles behind "
+          "the front{}), got {:g}", closest * 1e3, cfg.outflow == Outflow::behind_inflow ? ", and the lead" : "",
+          cfg.outflow_distance * 1e3));
     chunk = std::max(2.0 * lead, 20.0 * spacing);  // each release re-evaluates once
     for (int k = 0; k < D; ++k) front[k] = geo.start[k];
     if (inflow()) {
@@ -195,6 +213,7 @@ struct MovingDomain : Stage<D> {
     log(fmt::format("open domain: {} particles inside, {} in the reserve; inflow {} (lead {:.4g} um, buffer {:.4g} um), "
                     "outflow {}", p.n_real, reserve.n_real, inflow_text(), lead * 1e3, buffer * 1e3, outflow_text()));
     sample(sim);
+    ready = true;
   }
 
   void before_step(Simulation<D>& sim) override {
@@ -211,25 +230,33 @@ struct MovingDomain : Stage<D> {
         boundary[k] = std::max(boundary[k], to);
       }
       stop_at_faces();
-      warn_if_overrun(sim);
+      stop_if_overrun(sim);
       label_inflow(p, p.n_real);
     }
     move_outflow();
     hold_outflow(p);
     follow_flow(sim);
     bool changed = false;
-    if (inflow() && release_due()) changed |= release(p);
+    // A chunk of the reserve enters inside the next step (insert_held), in its evaluation;
+    // what a boundary stopping at a face lets in enters now, re-evaluated.
+    if (inflow() && stopped_unreleased) changed |= release(p, false);
+    else if (inflow() && release_due()) release_pending = true;
     if (outflow - buffer - chunk > cut) changed |= remove_behind(p);
     if (changed) sim.reevaluate();
     if (sim.time() >= next_sample) sample(sim);
   }
 
+  bool insert_held(Simulation<D>&, sph::ParticleSet<D>& p) override {
+    if (!release_pending) return false;
+    release_pending = false;
+    return release(p, true);
+  }
+
   void archive(io::Archive& a) override {
     a & reserve & lead & buffer & chunk & spacing;
-    for (auto& o : overrun) a & o;
     for (auto* arr : {&boundary, &released, &front})
       for (auto& x : *arr) a & x;
-    a & outflow & cut & inside_at_start & added & removed & supplied & samples & next_sample & releases & cuts & stopped_unreleased;
+    a & outflow & cut & inside_at_start & added & removed & supplied & samples & next_sample & releases & cuts & stopped_unreleased & ready & release_pending;
   }
 
   // The rows of domain.csv.
@@ -325,15 +352,22 @@ struct MovingDomain : Stage<D> {
       }
   }
 
-  // The front within the kernel's reach of a boundary meets the held buffer, which does not
-  // give way: the run goes on, wrong there, and says so once per boundary.
-  void warn_if_overrun(const Simulation<D>& sim) {
-    for (int k : geo.axes) {
-      if (boundary[k] == inf || overrun[k] || front[k] + (buffer - spacing) < boundary[k]) continue;
-      overrun[k] = 1;
-      log(fmt::format("warning: at t = {:.6g} us the shock front ({} = {:.4g} mm) reached the inflow boundary "
-                      "({:.4g} mm): the held buffer reflects it (domain.inflow = \"tracked\", or a faster "
-                      "domain.inflow_speed_km_s)", sim.time(), "xyz"[k], front[k], boundary[k]));
+  // The shock reaching the held inflow buffer (its particles would compress as the front's
+  // do, -h div v / c above the default front threshold) would be reflected there: the run
+  // stops, naming the keys that keep the boundary ahead. The SPH precursor at the boundary
+  // is ~1e-7 at the default lead; a pellet at rest in tension (e = 0) releasing at its real
+  // faces compresses less than 1e-2.
+  void stop_if_overrun(const Simulation<D>& sim) const {
+    const auto& p = sim.particles();
+    const auto& r = sim.work().rates;
+    for (std::size_t a = 0; a < p.n_real && a < r.dlnrho.size(); ++a) {
+      if (p.held[a] != inflow_buffer || !(p.h[a] * r.dlnrho[a] > 1e-2 * p.c[a])) continue;
+      throw std::runtime_error(fmt::format(
+          "the shock reached the held inflow buffer at t = {:.6g} us (x = {}; the front found at {:.4g} mm, the "
+          "boundary at {:.4g} mm): the buffer would reflect it. Keep the boundary ahead: {}",
+          sim.time(), vector_text<D>(p.x[a]), front[0], boundary[0],
+          cfg.inflow == Inflow::prescribed ? "a larger domain.inflow_speed_km_s or domain.lead_um, or domain.inflow = \"tracked\""
+                                           : "a lower domain.front_threshold or a larger domain.lead_um"));
     }
   }
 
@@ -413,8 +447,9 @@ struct MovingDomain : Stage<D> {
     return false;
   }
 
-  // The reserve inside the new released box enters (held where beyond a boundary).
-  bool release(sph::ParticleSet<D>& p) {
+  // The reserve inside the new released box enters: held where beyond a boundary, or all
+  // held (`inside_step`: in the step's evaluation, the next step's labels free those inside).
+  bool release(sph::ParticleSet<D>& p, bool inside_step) {
     stopped_unreleased = false;
     for (int k : geo.axes) released[k] = boundary[k] < inf ? boundary[k] + buffer + chunk : inf;
     std::vector<std::uint32_t> enter, stay;
@@ -429,7 +464,8 @@ struct MovingDomain : Stage<D> {
     p.drop_ghosts();
     const std::size_t from = p.n_real;
     sph::append(p, in);
-    label_inflow(p, from);
+    if (inside_step) std::fill(p.held.begin() + static_cast<long>(from), p.held.end(), inflow_buffer);
+    else label_inflow(p, from);
     ++releases;
     return true;
   }

@@ -350,7 +350,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   f.drift_mass = relative(end.mass, start.mass, start.mass);
   f.drift_momentum = relative(end.momentum, start.momentum, std::abs(start.momentum));
   f.drift_energy = relative(end.energy, start.energy, start.kinetic);
-  if (domain) {  // the ledger's closure: what left and entered is not drift
+  if (domain && domain->ready) {  // the ledger's closure: what left and entered is not drift
     const auto c = domain->closure(sim);
     f.drift_mass = relative(c.mass, 0.0, start.mass);
     f.drift_momentum = relative(c.momentum, 0.0, std::abs(start.momentum));

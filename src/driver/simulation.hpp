@@ -62,6 +62,10 @@ struct Stage {
   virtual void before_step(Simulation<D>&) = 0;
   // Before the first evaluation (the simulation evaluates right after: no reevaluate here).
   virtual void at_start(Simulation<D>&) {}
+  // During a step, after the drift and before its evaluation (the ghosts dropped): may
+  // append held particles to q (ParticleSet::held), which then join that evaluation, and
+  // says whether it did. Adding particles here costs no evaluation of its own.
+  virtual bool insert_held(Simulation<D>&, sph::ParticleSet<D>&) { return false; }
   // What the stage carries from one step to the next, for checkpoints.
   virtual void archive(io::Archive&) {}
 };
@@ -129,7 +133,11 @@ class Simulation {
       throw StepFailure(fmt::format("time.max_steps = {} reached at t = {:.6g} us",
                                     settings_.max_steps, t_));
     dt_ = std::min(dt, t_limit - t_);
-    sph::advance(p, work_, prm_, scene_.boundaries, dt_, derive());
+    sph::advance(p, work_, prm_, scene_.boundaries, dt_, derive(), [this](sph::ParticleSet<D>& q) {
+      bool any = false;
+      for (auto& s : stages_) any = s->insert_held(*this, q) || any;
+      return any;
+    });
     t_ += dt_;
     ++steps_;
     if (reaction_) {
