@@ -192,7 +192,7 @@ struct MovingDomain : Stage<D> {
           "key 'domain.outflow_distance_um': expected at least {:.4g} um (two buffers of 2 h + one spacing of the finest particles behind "
           "the front{}), got {:g}", closest * 1e3, cfg.outflow == Outflow::behind_inflow ? ", and the lead" : "",
           cfg.outflow_distance * 1e3));
-    chunk = std::max(2.0 * lead, 20.0 * spacing);  // each release re-evaluates once
+    chunk = std::max(2.0 * lead, 20.0 * spacing);  // a deeper buffer costs little: at rest, it is skipped
     for (int k = 0; k < D; ++k) front[k] = geo.start[k];
     if (inflow()) {
       for (int k : geo.axes) boundary[k] = front[k] + lead;
