@@ -68,6 +68,21 @@ std::string json_object(const std::string& json, const std::string& key) {
   throw std::runtime_error("unterminated " + key);
 }
 
+// Run `test`'s gauges against the closed run `ref`'s: each peak (NaN samples, outside the
+// domain, left out) within 0.5 %, each arrival at 1 GPa within 0.1 ns.
+void expect_closed_run_gauges(const std::string& test, const std::string& ref) {
+  const auto g = diagnostics::read_run_gauges(test), r = diagnostics::read_run_gauges(ref);
+  ASSERT_EQ(g.names.size(), r.names.size());
+  for (std::size_t k = 0; k < g.names.size(); ++k) {
+    double peak = 0, peak_ref = 0;
+    for (double p : g.P[k]) peak = std::isnan(p) ? peak : std::max(peak, p);
+    for (double p : r.P[k]) peak_ref = std::max(peak_ref, p);
+    EXPECT_NEAR(peak, peak_ref, 0.005 * peak_ref) << g.names[k];
+    EXPECT_NEAR(diagnostics::arrival_time(g.t, g.P[k], 1.0), diagnostics::arrival_time(r.t, r.P[k], 1.0), 0.1e-3)
+        << g.names[k];
+  }
+}
+
 }  // namespace
 
 // A boundary that never moves (prescribed, at 1e-6 km/s, 0.8 mm into the pellet: the shock
@@ -165,7 +180,7 @@ TEST(MovingDomain, ATrackedBoundaryStaysAtItsLeadOnASteadyShock) {
     ++checked;
   }
   EXPECT_GT(checked, 50u);
-  const auto g = diagnostics::read_run_gauges(b), ref = diagnostics::read_run_gauges(a);
+  const auto g = diagnostics::read_run_gauges(b);
   const double U = (0.3 - 0.2) / (diagnostics::arrival_time(g.t, g.P[2], 1.0) - diagnostics::arrival_time(g.t, g.P[1], 1.0));
   EXPECT_NEAR(d.at("front_speed_mm_us").back(), U, 0.03 * U);
   double st = 0, sx = 0, stt = 0, stx = 0, n = 0;  // the front's mean speed over 0.02-0.1 us
@@ -175,14 +190,7 @@ TEST(MovingDomain, ATrackedBoundaryStaysAtItsLeadOnASteadyShock) {
     n += 1, st += t, sx += x, stt += t * t, stx += t * x;
   }
   EXPECT_NEAR((n * stx - st * sx) / (n * stt - st * st), U, 0.01 * U);
-  for (std::size_t k = 0; k < g.names.size(); ++k) {
-    double peak = 0, peak_ref = 0;
-    for (double p : g.P[k]) peak = std::isnan(p) ? peak : std::max(peak, p);
-    for (double p : ref.P[k]) peak_ref = std::max(peak_ref, p);
-    EXPECT_NEAR(peak, peak_ref, 0.005 * peak_ref) << g.names[k];
-    EXPECT_NEAR(diagnostics::arrival_time(g.t, g.P[k], 1.0), diagnostics::arrival_time(ref.t, ref.P[k], 1.0), 0.1e-3)
-        << g.names[k];
-  }
+  expect_closed_run_gauges(b, a);
   // The 0.3 mm gauge reads nothing (NaN) until the domain reaches it.
   EXPECT_TRUE(std::isnan(g.P[2].front()));
 }
@@ -271,15 +279,7 @@ TEST(MovingDomain, WorksWithAdaptiveResolution) {
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const std::string log = test::read_file(b + "/log.txt");
   EXPECT_NE(log.find("regularised at step 50"), std::string::npos);
-  const auto g = diagnostics::read_run_gauges(b), ref = diagnostics::read_run_gauges(a);
-  for (std::size_t k = 0; k < g.names.size(); ++k) {
-    double peak = 0, peak_ref = 0;
-    for (double p : g.P[k]) peak = std::isnan(p) ? peak : std::max(peak, p);
-    for (double p : ref.P[k]) peak_ref = std::max(peak_ref, p);
-    EXPECT_NEAR(peak, peak_ref, 0.005 * peak_ref) << g.names[k];
-    EXPECT_NEAR(diagnostics::arrival_time(g.t, g.P[k], 1.0), diagnostics::arrival_time(ref.t, ref.P[k], 1.0), 0.1e-3)
-        << g.names[k];
-  }
+  expect_closed_run_gauges(b, a);
   const std::string closure = json_object(test::read_file(b + "/summary.json"), "closure");
   for (const char* k : {"mass", "momentum", "energy"}) EXPECT_LT(std::abs(json_number(closure, k)), 1e-11) << k;
 }
