@@ -68,6 +68,20 @@ std::string json_object(const std::string& json, const std::string& key) {
   throw std::runtime_error("unterminated " + key);
 }
 
+// kLongPellet run closed with `sets` and open with `sets` and `open` added, into two fresh
+// directories named after `name`; both must end ok. Returns {closed, open}.
+std::pair<std::string, std::string> run_closed_and_open(const std::string& name, const std::vector<std::string>& sets,
+                                                        const std::vector<std::string>& open) {
+  const std::string a = test::fresh_dir(name + "_closed"), b = test::fresh_dir(name + "_open");
+  auto with_open = sets;
+  with_open.insert(with_open.end(), open.begin(), open.end());
+  const auto closed = test::run_deck(kLongPellet, sets, a);
+  EXPECT_EQ(closed.exit_code, 0) << closed.exit;
+  const auto out = test::run_deck(kLongPellet, with_open, b);
+  EXPECT_EQ(out.exit_code, 0) << out.exit;
+  return {a, b};
+}
+
 // Run `test`'s gauges against the closed run `ref`'s: each peak (NaN samples, outside the
 // domain, left out) within 0.5 %, each arrival at 1 GPa within 0.1 ns.
 void expect_closed_run_gauges(const std::string& test, const std::string& ref) {
@@ -90,14 +104,9 @@ void expect_closed_run_gauges(const std::string& test, const std::string& ref) {
 // that the shock or the gauges see evolves exactly as in the closed domain, so the gauges
 // are the closed run's to the bit.
 TEST(MovingDomain, ABoundaryThatNeverMovesIsTheClosedDomain) {
-  const std::vector<std::string> sets = {"time.end_us=0.08"};
-  auto open = sets;
-  for (const char* s : {"domain.inflow=prescribed", "domain.inflow_speed_km_s=1e-6", "domain.lead_um=800"})
-    open.push_back(s);
-  const std::string a = test::fresh_dir("closed"), b = test::fresh_dir("never_moves");
-  ASSERT_EQ(test::run_deck(kLongPellet, sets, a).exit_code, 0);
-  const auto out = test::run_deck(kLongPellet, open, b);
-  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const auto [a, b] = run_closed_and_open("never_moves", {"time.end_us=0.08"},
+                                           {"domain.inflow=prescribed", "domain.inflow_speed_km_s=1e-6", "domain.lead_um=800"});
+  ASSERT_FALSE(::testing::Test::HasFailure());  // both runs ended ok
   EXPECT_EQ(test::read_file(b + "/gauges.csv"), test::read_file(a + "/gauges.csv"));
   const std::string s = test::read_file(b + "/summary.json");
   EXPECT_EQ(json_number(json_object(s, "added"), "mass"), 0.0);  // nothing released
@@ -114,13 +123,9 @@ TEST(MovingDomain, ABoundaryThatNeverMovesIsTheClosedDomain) {
 // orders below a free edge. (Releasing the reserve between steps and re-evaluating made it
 // 1e-6 at the toe: the reserve now enters inside a step, in its evaluation.)
 TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
-  const std::string a = test::fresh_dir("at_rest_ref"), b = test::fresh_dir("at_rest");
-  const std::vector<std::string> sets = {"time.end_us=0.1", "pellet.initial_state=zero_energy"};
-  auto open = sets;
-  open.push_back("domain.inflow=tracked");
-  ASSERT_EQ(test::run_deck(kLongPellet, sets, a).exit_code, 0);
-  const auto out = test::run_deck(kLongPellet, open, b);
-  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const auto [a, b] = run_closed_and_open("at_rest", {"time.end_us=0.1", "pellet.initial_state=zero_energy"},
+                                           {"domain.inflow=tracked"});
+  ASSERT_FALSE(::testing::Test::HasFailure());  // both runs ended ok
   const auto front = read_csv(b + "/domain.csv");
   const double x_front = front.at("front_x_mm").back(), x_inflow = front.at("inflow_x_mm").back();
   ASSERT_GT(x_inflow, 0.4);
@@ -161,14 +166,9 @@ TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
 // what the closed domain's see: peaks within 0.5 %, arrivals within 0.1 ns (all that differs
 // is the precursor the held boundary stops, 1e-7 of the front's velocity).
 TEST(MovingDomain, ATrackedBoundaryStaysAtItsLeadOnASteadyShock) {
-  const std::string a = test::fresh_dir("tracked_ref"), b = test::fresh_dir("tracked");
-  const std::vector<std::string> sets = {"time.end_us=0.1", "output.snapshots=false", "resolution.d_over_dx=40"};
-  auto open = sets;
-  open.push_back("domain.inflow=tracked");
-  open.push_back("domain.lead_um=60");
-  ASSERT_EQ(test::run_deck(kLongPellet, sets, a).exit_code, 0);
-  const auto out = test::run_deck(kLongPellet, open, b);
-  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const auto [a, b] = run_closed_and_open("tracked", {"time.end_us=0.1", "output.snapshots=false", "resolution.d_over_dx=40"},
+                                           {"domain.inflow=tracked", "domain.lead_um=60"});
+  ASSERT_FALSE(::testing::Test::HasFailure());  // both runs ended ok
   const auto d = read_csv(b + "/domain.csv");
   const double spacing = 0.2 / 40;
   std::size_t checked = 0;
@@ -269,14 +269,9 @@ TEST(MovingDomain, ItsKeysAreCheckedAgainstTheBoundaries) {
 // peaks within 0.5 %, arrivals within 0.1 ns (as Run.AheadZoningKeepsTheGaugesOfTheFineRun),
 // and the ledger closes across both stages' changes.
 TEST(MovingDomain, WorksWithAdaptiveResolution) {
-  const std::string a = test::fresh_dir("domain_ahead_ref"), b = test::fresh_dir("domain_ahead");
-  const std::vector<std::string> sets = {"time.end_us=0.1", "output.snapshots=false", "resolution.d_over_dx=40"};
-  auto open = sets;
-  open.push_back("resolution.mode=ahead");
-  open.push_back("domain.inflow=tracked");
-  ASSERT_EQ(test::run_deck(kLongPellet, sets, a).exit_code, 0);
-  const auto out = test::run_deck(kLongPellet, open, b);
-  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const auto [a, b] = run_closed_and_open("domain_ahead", {"time.end_us=0.1", "output.snapshots=false", "resolution.d_over_dx=40"},
+                                           {"resolution.mode=ahead", "domain.inflow=tracked"});
+  ASSERT_FALSE(::testing::Test::HasFailure());  // both runs ended ok
   const std::string log = test::read_file(b + "/log.txt");
   EXPECT_NE(log.find("regularised at step 50"), std::string::npos);
   expect_closed_run_gauges(b, a);
