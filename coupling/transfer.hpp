@@ -74,8 +74,10 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
       if (field.transfer != sph::Transfer::intensive && !lagrangian) return;
       const auto& old_values = from.*(field.member);
       auto& new_values = to.*(field.member);
-      if (old_values.empty()) return;
       using T = typename std::remove_reference_t<decltype(old_values)>::value_type;
+      if constexpr (std::is_same_v<T, sph::EvaluatedState<D>>) return;  // a record, not a state
+      else {
+      if (old_values.empty()) return;
       auto value = [&](std::size_t a) -> T {
         if constexpr (std::is_same_v<T, sph::Vec<D>>)
           if (lagrangian) return from.x[a] - old_values[a];
@@ -96,6 +98,7 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
           new_values[j] = lagrangian ? T(to.x[j] - mean_value) : mean_value;
         else
           new_values[j] = mean_value;
+      }
       }
     };
     (mean(fl), ...);

@@ -32,6 +32,18 @@ struct GhostImage {
   Vec<D> shift = Vec<D>::Zero();
 };
 
+// A particle's state at the last evaluation of the rates (time_step.hpp): the predicted
+// state of the step that ended, from which the final kick moved v, rho, e, h, alpha, lambda
+// and S, and before the burn moved F. A reorder re-evaluates at it, so that it changes the
+// rates by round-off alone (summation order) and the run stays the one without it.
+template <int D>
+struct EvaluatedState {
+  Vec<D> v = Vec<D>::Zero();
+  double rho = 0, e = 0, h = 0, alpha = 0, lambda = 0, F = 0;
+  Tensor<D> S = Tensor<D>::Zero();
+  static EvaluatedState Zero() { return {}; }
+};
+
 enum class GhostRule {
   copy,      // the origin's value
   position,  // flip * x + shift
@@ -83,6 +95,11 @@ T imaged(const T& value, GhostRule rule, const GhostImage<D>& g) {
   } else if constexpr (std::is_same_v<T, Tensor<D>>) {
     if (rule == GhostRule::tensor) return g.flip.asDiagonal() * value * g.flip.asDiagonal();
     return value;
+  } else if constexpr (std::is_same_v<T, EvaluatedState<D>>) {  // its vector and tensor turn too
+    T image = value;
+    image.v = g.flip.cwiseProduct(value.v);
+    image.S = g.flip.asDiagonal() * value.S * g.flip.asDiagonal();
+    return image;
   } else {
     return value;
   }

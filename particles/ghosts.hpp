@@ -61,18 +61,20 @@ void apply_boundaries(ParticleSet<D>& p, Rates<D>& r, const Boundaries<D>& bc) {
   }
 }
 
-// Copies the current real state into the existing ghosts.
+// Copies the current state of the sources (real and halo particles) into their images. An
+// image of a halo particle comes after it, so one pass in order renews both.
 template <int D>
 void refresh_ghosts(ParticleSet<D>& p) {
   const std::size_t n = p.n_ghost();
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) p.copy_ghost(p.n_real + k, p.origin[k], p.image[k]);
+  for (std::size_t k = p.n_halo; k < n; ++k) p.copy_ghost(p.n_real + k, p.origin[k], p.image[k]);
 }
 
-// Replaces the ghosts of p by the images of its real particles within `reach` of a boundary.
+// Replaces the images of p by those of its sources (real and halo particles) within `reach`
+// of a boundary; the halo stays.
 template <int D>
 void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
-  p.drop_ghosts();
+  p.drop_images();
   if (bc.empty()) return;
   for (const auto& per : bc.periodic)
     if (2.0 * reach > per.hi - per.lo)
@@ -93,7 +95,7 @@ void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
       if (x[per.axis] < per.lo + reach || x[per.axis] >= per.hi - reach) return true;
     return false;
   };
-  for (std::uint32_t a = 0; a < p.n_real; ++a) {
+  for (std::uint32_t a = 0; a < p.n_sources(); ++a) {
     if (!near_a_boundary(p.x[a])) continue;  // most particles: no image at all
     images.assign(1, GhostImage<D>{});  // the identity: the particle itself
     auto position = [&](const GhostImage<D>& g) { return Vec<D>(g.flip.cwiseProduct(p.x[a]) + g.shift); };
@@ -121,13 +123,13 @@ void make_ghosts(ParticleSet<D>& p, const Boundaries<D>& bc, double reach) {
     }
     for (std::size_t i = 1; i < images.size(); ++i) ghosts.push_back({a, images[i]});
   }
-  const std::size_t n_real = p.n_real;
-  p.resize_storage(n_real + ghosts.size());
-  p.origin.resize(ghosts.size());
-  p.image.resize(ghosts.size());
+  const std::size_t first = p.n_halo;
+  p.resize_storage(p.n_sources() + ghosts.size());
+  p.origin.resize(first + ghosts.size());
+  p.image.resize(first + ghosts.size());
   for (std::size_t k = 0; k < ghosts.size(); ++k) {
-    p.origin[k] = ghosts[k].origin;
-    p.image[k] = ghosts[k].image;
+    p.origin[first + k] = ghosts[k].origin;
+    p.image[first + k] = ghosts[k].image;
   }
   refresh_ghosts(p);
 }

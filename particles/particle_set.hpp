@@ -47,6 +47,8 @@ struct ParticleSet {
   // Where the particle's material was at t = 0 (a Lagrangian coordinate: run distances
   // and gauges are measured in it).
   std::vector<Vec<D>> x0;
+  // The state of the last evaluation (fields.hpp); empty where nothing reorders (1D).
+  std::vector<EvaluatedState<D>> evaluated;
 
   static constexpr auto fields() {
     using P = ParticleSet;
@@ -71,12 +73,15 @@ struct ParticleSet {
         field("failed", &P::failed, G::copy, T::label, true),
         field("held", &P::held, G::copy, T::label, true),
         field("id", &P::id, G::copy, T::identity),
-        field("initial_position", &P::x0, G::position, T::lagrangian));
+        field("initial_position", &P::x0, G::position, T::lagrangian),
+        field(nullptr, &P::evaluated, G::copy, T::derived, true));
   }
 
-  // Ghosts are appended after the first n_real particles: ghost g = n_real + k copies real
-  // particle origin[k] through image[k].
-  std::size_t n_real = 0;
+  // Ghosts are appended after the first n_real particles: ghost g = n_real + k copies
+  // particle origin[k] through image[k]. In a distributed run the first n_halo ghosts are
+  // copies of other ranks' particles (particles/halo.hpp), each its own origin; the images
+  // after them are made of the real and the halo particles (the sources).
+  std::size_t n_real = 0, n_halo = 0;
   std::vector<std::uint32_t> origin;
   std::vector<GhostImage<D>> image;
   // The id the next created particle takes.
@@ -84,6 +89,8 @@ struct ParticleSet {
 
   std::size_t size() const { return x.size(); }
   std::size_t n_ghost() const { return x.size() - n_real; }
+  std::size_t n_sources() const { return n_real + n_halo; }
+  bool is_halo(std::size_t a) const { return a >= n_real && a < n_real + n_halo; }
   bool has_strength() const { return !S.empty(); }
   bool is_held(std::size_t a) const { return !held.empty() && held[a] != 0; }
 
@@ -117,6 +124,13 @@ struct ParticleSet {
     resize_storage(n_real);
     origin.clear();
     image.clear();
+    n_halo = 0;
+  }
+  // Drops the images, keeping the halo.
+  void drop_images() {
+    resize_storage(n_sources());
+    origin.resize(n_halo);
+    image.resize(n_halo);
   }
 
   // Refreshes ghost k (an index >= n_real) from its origin, as after a change of the real state.

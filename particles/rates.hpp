@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "particles/dissipation.hpp"
+#include "particles/halo.hpp"
 #include "particles/kernel.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/pair_terms.hpp"
@@ -99,7 +100,7 @@ PairTerms pair_terms_of(const ParticleSet<D>& p, const SphParams& prm) {
 // materials too). A particle marked in `skip` is at rest among particles at rest: zero.
 template <int D>
 void velocity_gradients(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
-                        const std::uint8_t* skip, bool spacing) {
+                        const std::uint8_t* skip, bool spacing, Halo<D>* halo = nullptr) {
   const std::size_t n = p.n_real;
   r.grad_v.resize(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
@@ -115,7 +116,8 @@ void velocity_gradients(const ParticleSet<D>& p, const NeighbourList& nl, Rates<
       }
     r.grad_v[a] = grad;
   }
-  for (std::size_t k = 0; k < p.n_ghost(); ++k)
+  refresh_halo(halo, r.grad_v, n);  // before the images, some of which are the halo's
+  for (std::size_t k = p.n_halo; k < p.n_ghost(); ++k)
     r.grad_v[n + k] = imaged<D>(r.grad_v[p.origin[k]], GhostRule::tensor, p.image[k]);
   if (!spacing) return;
   r.local_spacing.resize(p.size());

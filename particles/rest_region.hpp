@@ -51,7 +51,11 @@ void find_skippable(const ParticleSet<D>& p, double reach, RestRegion<D>& r) {
   r.skip.assign(n, 0);
   r.skipped = 0;
   if (!r.enabled || r.quiet.size() != n || n == 0) return;
-  auto quiet = [&](std::size_t i) { return i < n ? r.quiet[i] : r.quiet[p.origin[i - n]]; };
+  // A halo particle (another rank's) is never known to be at rest, nor are its images.
+  auto quiet = [&](std::size_t i) -> std::uint8_t {
+    const std::size_t o = i < n ? i : p.origin[i - n];
+    return o < n ? r.quiet[o] : 0;
+  };
   Vec<D> lo = p.x[0], hi = p.x[0];
   for (std::size_t i = 0; i < all; ++i) {
     lo = lo.cwiseMin(p.x[i]);

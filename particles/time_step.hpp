@@ -14,8 +14,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "particles/ghosts.hpp"
+#include "particles/halo.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "particles/rates.hpp"
@@ -58,6 +60,14 @@ struct StepWorkspace {
   // The time from the last evaluation to this one (0: the same state again, as after a
   // reorder), over which the Cullen-Dehnen switch takes the rate of change of div v.
   double since_last_evaluation = 0;
+  // A distributed run's other ranks (null: serial). The step's start then keeps the masses
+  // of its halo, and the time-centred velocities are seen through both halos.
+  Halo<D>* halo = nullptr;
+  // Set while reorder_and_evaluate evaluates at the recorded state (which holds the
+  // current one meanwhile).
+  bool reevaluating = false;
+  std::vector<double> m_start;
+  std::vector<Vec<D>> u_start;
 };
 
 // The Cullen-Dehnen alpha of every real particle (and of its ghosts) from div v now (the
@@ -65,7 +75,7 @@ struct StepWorkspace {
 // (recorded by the particle): alpha acts in this evaluation's forces already.
 template <int D>
 void update_cullen_dehnen(ParticleSet<D>& p, const Rates<D>& r, const DissipationParams& d,
-                          double dt) {
+                          double dt, Halo<D>* halo) {
   const std::size_t n = p.n_real;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
@@ -75,9 +85,48 @@ void update_cullen_dehnen(ParticleSet<D>& p, const Rates<D>& r, const Dissipatio
                                      d.alpha_max, d.decay_C);
     p.div_v[a] = div_v;
   }
-  for (std::size_t k = 0; k < p.n_ghost(); ++k) {
+  refresh_halo(halo, p.alpha, n);
+  refresh_halo(halo, p.div_v, n);
+  for (std::size_t k = p.n_halo; k < p.n_ghost(); ++k) {
     p.alpha[n + k] = p.alpha[p.origin[k]];
     p.div_v[n + k] = p.div_v[p.origin[k]];
+  }
+}
+
+// The state of this evaluation, for a reorder before the next (reorder_and_evaluate).
+template <int D>
+void record_evaluated(ParticleSet<D>& p) {
+  if (p.evaluated.empty()) return;
+  const bool burning = !p.F.empty(), strength = p.has_strength();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    auto& s = p.evaluated[a];
+    s.v = p.v[a];
+    s.rho = p.rho[a];
+    s.e = p.e[a];
+    s.h = p.h[a];
+    s.alpha = p.alpha[a];
+    s.lambda = p.lambda[a];
+    if (burning) s.F = p.F[a];
+    if (strength) s.S = p.S[a];
+  }
+}
+
+// Swaps each real particle's state with the one it had at the last evaluation.
+template <int D>
+void swap_evaluated(ParticleSet<D>& p) {
+  const bool burning = !p.F.empty(), strength = p.has_strength();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    EvaluatedState<D>& s = p.evaluated[a];
+    std::swap(s.v, p.v[a]);
+    std::swap(s.rho, p.rho[a]);
+    std::swap(s.e, p.e[a]);
+    std::swap(s.h, p.h[a]);
+    std::swap(s.alpha, p.alpha[a]);
+    std::swap(s.lambda, p.lambda[a]);
+    if (burning) std::swap(s.F, p.F[a]);
+    if (strength) std::swap(s.S, p.S[a]);
   }
 }
 
@@ -89,17 +138,18 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
               const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
   derive(p, w.rest.unchanged(p.n_real));
+  if (w.halo) w.halo->fill(p);
   double h_max = 0;
-  for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
+  for (std::size_t a = 0; a < p.n_sources(); ++a) h_max = std::max(h_max, p.h[a]);
   make_ghosts(p, bc, 2.0 * h_max);
   w.rest.enabled = prm.skip_rest;
   find_skippable(p, 2.0 * h_max, w.rest);
   build_neighbours(p, w.search, w.neighbours, w.rest.mask());
   const bool gradients = prm.dissipation.reconstruct || prm.dissipation.mode == Switch::cullen_dehnen;
   if (gradients) {
-    velocity_gradients(p, w.neighbours, w.rates, w.rest.mask(), prm.dissipation.reconstruct);
+    velocity_gradients(p, w.neighbours, w.rates, w.rest.mask(), prm.dissipation.reconstruct, w.halo);
     if (prm.dissipation.mode == Switch::cullen_dehnen && w.since_last_evaluation > 0.0)
-      update_cullen_dehnen(p, w.rates, prm.dissipation, w.since_last_evaluation);
+      update_cullen_dehnen(p, w.rates, prm.dissipation, w.since_last_evaluation, w.halo);
   }
   w.since_last_evaluation = 0.0;
   compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask(), gradients);
@@ -110,6 +160,7 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     w.dlambda.assign(p.n_real, 0.0);
   }
   record_quiet(p, w.rates, w.dalpha, w.dlambda, w.rest);
+  if (!w.reevaluating) record_evaluated(p);
 }
 
 // Reorders the particles along the space-filling curve and evaluates the rates anew.
@@ -121,6 +172,37 @@ void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& 
   w.rest.forget();
   w.steps_since_sort = 0;
   evaluate(p, w, prm, bc, derive);
+}
+
+// Reorders the particles along the space-filling curve (after `reorder(p)`, which may also
+// hand particles to other ranks) and evaluates the rates anew at the state of the last
+// evaluation: the rates are those of before, to round-off, and P and c stay those of now.
+// Without a recorded state (1D), at the current one.
+template <int D, class Derive, class Reorder>
+void reorder_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
+                          const Boundaries<D>& bc, Derive&& derive, Reorder&& reorder) {
+  p.drop_ghosts();
+  reorder(p);
+  if (p.evaluated.size() != p.n_real) {
+    sort_and_evaluate(p, w, prm, bc, derive);
+    return;
+  }
+  sort_along_curve(p);
+  w.rest.forget();
+  w.steps_since_sort = 0;
+  const std::vector<double> P(p.P.begin(), p.P.begin() + static_cast<long>(p.n_real));
+  const std::vector<double> c(p.c.begin(), p.c.begin() + static_cast<long>(p.n_real));
+  swap_evaluated(p);  // the recorded state is now the one held aside, and is kept so
+  const double since = std::exchange(w.since_last_evaluation, 0.0);
+  w.reevaluating = true;
+  evaluate(p, w, prm, bc, derive);
+  w.reevaluating = false;
+  w.since_last_evaluation = since;
+  swap_evaluated(p);
+  std::copy(P.begin(), P.end(), p.P.begin());
+  std::copy(c.begin(), c.end(), p.c.begin());
+  if (w.halo) w.halo->refill(p);
+  refresh_ghosts(p);
 }
 
 // The CFL and force limits on the step at the state of the last evaluation.
@@ -209,7 +291,7 @@ template <int D, class Derive, class Insert>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
              const Boundaries<D>& bc, double dt, Derive&& derive, Insert&& insert) {
   if (w.sort_interval > 0 && ++w.steps_since_sort >= w.sort_interval)
-    sort_and_evaluate(p, w, prm, bc, derive);
+    reorder_and_evaluate(p, w, prm, bc, derive, [](ParticleSet<D>&) {});
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;
   const bool strength = p.has_strength();
@@ -222,6 +304,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   w.g_start.swap(w.rates.g);
   w.origin_start = p.origin;
   w.image_start = p.image;
+  if (w.halo) w.m_start.assign(p.m.begin(), p.m.begin() + static_cast<long>(p.n_sources()));
   w.v_half.resize(n);
   for (auto* a : {&w.rho_half, &w.e_half, &w.alpha_half, &w.lambda_half}) a->resize(n);
   if (strength) w.S_half.resize(n);
@@ -272,8 +355,13 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     w.v_half[a] = 0.5 * (w.v_start[a] + p.v[a]);  // now the time-centred velocity
   }
   w.heating.assign(p.n_real, 0.0);
-  add_work_rate(w.neighbours_start, w.g_start, p.m, w.v_half, n, w.origin_start, w.image_start,
-                w.heating);
+  if (w.halo) {  // the partners of the start are the start's halo, with the start's masses
+    w.u_start.assign(w.v_half.begin(), w.v_half.begin() + static_cast<long>(n));
+    refresh_halo(w.halo, w.u_start, n, true);
+    refresh_halo(w.halo, w.v_half, n);
+  }
+  add_work_rate(w.neighbours_start, w.g_start, w.halo ? w.m_start : p.m, w.halo ? w.u_start : w.v_half,
+                n, w.origin_start, w.image_start, w.heating);
   add_work_rate(w.neighbours, r.g, p.m, w.v_half, p.n_real, p.origin, p.image, w.heating);
   if (any_held) {
     double heat = 0;
@@ -286,6 +374,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     if (!any_held || !p.held[a])
       p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
   apply_boundaries(p, w.rates, bc);
+  if (w.halo) w.halo->refill(p);
   refresh_ghosts(p);
 }
 

@@ -15,6 +15,11 @@ void archive(io::Archive& a, GhostImage<D>& g) {
 }
 
 template <int D>
+void archive(io::Archive& a, EvaluatedState<D>& s) {
+  a & s.v & s.rho & s.e & s.h & s.alpha & s.lambda & s.F & s.S;
+}
+
+template <int D>
 void archive(io::Archive& a, ParticleSet<D>& p) {
   for_each_field(p, [&a](const auto&, auto& values) { a & values; });
   a & p.n_real & p.origin & p.image & p.next_id;
