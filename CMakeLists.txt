@@ -11,7 +11,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(IGNIS_NATIVE "Tune for this CPU (-march=native)" OFF)
 option(IGNIS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
-option(IGNIS_WITH_MPI_TESTS "Register tests that start several MPI ranks" OFF)
+option(IGNIS_WITH_MPI_TESTS "Register tests that start several MPI ranks" ON)
 option(IGNIS_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -48,7 +48,7 @@ target_include_directories(ignis_verification PUBLIC ${PROJECT_SOURCE_DIR})
 
 # grid/ and coupling/: p4est and PETSc live only here.
 add_library(ignis_grid STATIC grid/p4est_session.cpp grid/forest_1d.cpp grid/forest_p4est.cpp
-  grid/forest_p8est.cpp)
+  grid/forest_p8est.cpp grid/partition_p4est.cpp grid/partition_p8est.cpp)
 target_include_directories(ignis_grid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_grid PUBLIC ignis::p4est MPI::MPI_C)
 # p4est's headers include mpi.h; its C++ bindings would need libmpi_cxx.

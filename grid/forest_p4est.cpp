@@ -136,7 +136,7 @@ Forest<kD>::Forest(const std::array<double, kD>& lo, double tree_size, const std
 #else
   impl_->conn = p8est_connectivity_new_brick(trees[0], trees[1], trees[2], 0, 0, 0);
 #endif
-  impl_->forest = p4est_new_ext(MPI_COMM_WORLD, impl_->conn, 0, min_level, 1, sizeof(Source), nullptr, nullptr);
+  impl_->forest = p4est_new_ext(MPI_COMM_SELF, impl_->conn, 0, min_level, 1, sizeof(Source), nullptr, nullptr);
   std::size_t cells = 1;
   for (int t : trees) cells *= static_cast<std::size_t>(t);
   impl_->tree_at.assign(cells, -1);

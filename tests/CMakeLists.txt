@@ -24,6 +24,28 @@ function(ignis_mpi_test name)
   ignis_test_with_env(${name} "${IGNIS_MPI_TEST_ENV}" ${ARGN})
 endfunction()
 
+# A test of code that runs on several MPI ranks: its own main starts MPI, and it runs as
+# name_np1 and name_np2 under mpiexec (registered only with IGNIS_WITH_MPI_TESTS). ctest -j
+# counts the two ranks (PROCESSORS), so it does not run one beside them.
+function(ignis_ranks_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
+  if(NOT IGNIS_WITH_MPI_TESTS)
+    return()
+  endif()
+  if(NOT MPIEXEC_EXECUTABLE)
+    message(WARNING "no mpiexec found: ${name} is not registered (IGNIS_WITH_MPI_TESTS)")
+    return()
+  endif()
+  foreach(np 1 2)
+    add_test(NAME ${name}_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --allow-run-as-root --oversubscribe
+                     --bind-to none ${MPIEXEC_PREFLAGS} $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(${name}_np${np} PROPERTIES TIMEOUT 600 PROCESSORS ${np}
+                         ENVIRONMENT "${IGNIS_MPI_TEST_ENV}")
+  endforeach()
+endfunction()
+
 ignis_test(kernel_test ignis_particles)
 ignis_test(neighbours_test ignis_particles)
 ignis_test(contact_core_test ignis_particles)
@@ -56,6 +78,7 @@ add_test(NAME verify_gas_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/too
 target_compile_definitions(gas_dynamics_test PRIVATE IGNIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ignis_test(pair_terms_test ignis_particles)
 ignis_test(output_test ignis_core)
+ignis_ranks_test(snapshot_mpi_test ignis_core)
 add_test(NAME restart_after_kill COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_after_kill.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
 add_test(NAME xdmf_readers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/xdmf_readers.py $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
 ignis_test(sweep_test ignis_core)
@@ -66,3 +89,4 @@ ignis_mpi_test(grid_test ignis_grid)
 ignis_mpi_test(adaptive_test ignis_grid ignis_particles)
 ignis_test(transfer_test ignis_particles)
 add_test(NAME artefacts_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_artefacts.py)
+ignis_ranks_test(distributed_test ignis_core)

@@ -72,8 +72,16 @@ double F0max_preset(const std::string& preset, double d);
 // Whether scene.kind names a verification problem (sod_*, sedov_*) rather than a flyer.
 inline bool is_gas_scene(const std::string& kind) { return kind.rfind("flyer", 0) != 0; }
 
+// How a distributed run splits its particles (parallel.*; parallel/domain.hpp).
+struct ParallelSettings {
+  double imbalance = 0.1;     // repartition when the heaviest rank exceeds the mean by this
+  long migrate_every = 100;   // steps between migrations at most (they also reorder)
+  bool decompose_one_rank = false;  // the decomposition's path on one rank too (tests)
+};
+
 struct RunConfig {
   FlyerSceneConfig scene;
+  ParallelSettings parallel;
   GasSceneConfig gas;
   MaterialsConfig materials;
   ReactionConfig reaction;
@@ -112,6 +120,7 @@ struct RunConfig {
 };
 
 // Cross-key checks the schema cannot make (a gauge beyond the pellet, say) throw DeckError.
-RunConfig make_config(const deck::Deck& d);
+// `distributed`: for a run over several ranks (resolution.mode = "auto" is "standard" there).
+RunConfig make_config(const deck::Deck& d, bool distributed = false);
 
 }  // namespace ignis

@@ -35,6 +35,12 @@ std::vector<KeySpec> make_schema() {
                      "periodic slab in 2D/3D) or the Sedov-Taylor blast of SPH-EXA's test "
                      "(gamma = 5/3, E = 1); tools/verify_gas.py scores the run"));
   s.push_back(integer("threads", 1, 1, 1024, "OpenMP threads for the particle and pair loops"));
+  s.push_back(num("parallel.imbalance", 0.1, 0, 10,
+                  "a distributed run (mpirun/srun, 2D and 3D) repartitions when its heaviest rank "
+                  "carries more than 1 + this times the mean weight (a particle 1, a burning one 2)"));
+  s.push_back(integer("parallel.migrate_every", 100, 1, 1000000,
+                      "a distributed run hands particles to their owners at most this many steps "
+                      "apart (sooner when one would stray past the halo's skin)"));
   s.push_back(choice("domain.symmetry", "auto", {"auto", "full", "half", "quarter"},
                      "symmetry planes through the flyer's axis (mirror ghosts): half (y = 0), "
                      "quarter (y = 0 and z = 0, 3D), full (none); auto: half in 2D, quarter "

@@ -28,8 +28,14 @@ bool held(const sph::ParticleSet<D>& p, std::size_t b) {
   return b < p.n_real ? p.held[b] != 0 : p.held[p.origin[b - p.n_real]] != 0;
 }
 
+// The halo and its images are other ranks' particles: counted there.
 template <int D>
-Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
+bool elsewhere(const sph::ParticleSet<D>& p, std::size_t b) {
+  return b >= p.n_real && p.origin[b - p.n_real] >= p.n_real;
+}
+
+template <int D>
+std::array<double, 4> Gauges::sums(const sph::ParticleSet<D>& p, double x) const {
   using K = sph::Wendland<D>;
   double w_sum = 0, P_sum = 0, v_sum = 0, F_sum = 0;
   const bool burning = !p.F.empty();
@@ -38,7 +44,7 @@ Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
   for (std::size_t b = 0; b < p.size(); ++b) {
     const double reach = 2.0 * p.h[b];
     // Held particles (an open boundary's buffer) are outside the computed domain.
-    if (p.material[b] != pellet_ || std::abs(p.x[b][0] - x) >= reach || held(p, b)) continue;
+    if (p.material[b] != pellet_ || std::abs(p.x[b][0] - x) >= reach || held(p, b) || elsewhere(p, b)) continue;
     const double r = (p.x[b] - at).norm();
     if (r >= reach) continue;
     const double w = p.m[b] / p.rho[b] * K::value(r, p.h[b]);
@@ -47,20 +53,28 @@ Gauges::Reading Gauges::read(const sph::ParticleSet<D>& p, double x) const {
     v_sum += w * p.v[b][0];
     if (burning) F_sum += w * p.F[b];
   }
-  if (w_sum == 0.0) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    return {nan, 0.0, nan};
-  }
-  return {P_sum / w_sum, v_sum / w_sum, F_sum / w_sum};
+  return {w_sum, P_sum, v_sum, F_sum};
 }
 
 template <int D>
-void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
-  std::vector<Reading> now(x_.size());
+void Gauges::sample(const sph::ParticleSet<D>& p, double t, const parallel::Comm& comm) {
+  const std::size_t G = x_.size();
+  std::vector<double> s(4 * G);
   // Each gauge sums in particle order on one thread: the readings do not depend on the
   // thread count.
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t g = 0; g < x_.size(); ++g) now[g] = read(p, x_[g]);
+  for (std::size_t g = 0; g < G; ++g) {
+    const auto v = sums(p, x_[g]);
+    for (int k = 0; k < 4; ++k) s[4 * g + k] = v[k];
+  }
+  comm.sum(s);
+  std::vector<Reading> now(G);
+  for (std::size_t g = 0; g < G; ++g) {
+    const double w_sum = s[4 * g];
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    now[g] = w_sum == 0.0 ? Reading{nan, 0.0, nan}
+                          : Reading{s[4 * g + 1] / w_sum, s[4 * g + 2] / w_sum, s[4 * g + 3] / w_sum};
+  }
   if (t_prev_ < 0) {  // the initial state
     prev_ = now;
     t_prev_ = t;
@@ -92,9 +106,9 @@ void Gauges::sample(const sph::ParticleSet<D>& p, double t) {
 }
 
 
-template void Gauges::sample<1>(const sph::ParticleSet<1>&, double);
-template void Gauges::sample<2>(const sph::ParticleSet<2>&, double);
-template void Gauges::sample<3>(const sph::ParticleSet<3>&, double);
+template void Gauges::sample<1>(const sph::ParticleSet<1>&, double, const parallel::Comm&);
+template void Gauges::sample<2>(const sph::ParticleSet<2>&, double, const parallel::Comm&);
+template void Gauges::sample<3>(const sph::ParticleSet<3>&, double, const parallel::Comm&);
 
 std::string Gauges::csv_header(Table t) const {
   std::string out = "t_us";

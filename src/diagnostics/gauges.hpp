@@ -9,9 +9,11 @@
 // where the samples miss it. In 2D and 3D the gauges sit on the flyer's axis (y = z = 0) at
 // their depths.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
+#include "parallel/comm.hpp"
 #include "particles/particle_set.hpp"
 
 namespace ignis::diagnostics {
@@ -22,9 +24,11 @@ class Gauges {
          int pellet_material);
 
   // Called once at the initial state and after every step (ghosts included, so a gauge on a
-  // symmetry plane sees both sides).
+  // symmetry plane sees both sides). In a distributed run every rank calls it: the sums are
+  // taken over each rank's own particles and their images (not the halo, which other ranks
+  // count) and added over `comm`'s ranks, so all of them hold the same tables.
   template <int D>
-  void sample(const sph::ParticleSet<D>& p, double t);
+  void sample(const sph::ParticleSet<D>& p, double t, const parallel::Comm& comm = {});
 
   const std::vector<double>& times() const { return t_; }
   const std::vector<std::vector<double>>& pressures() const { return P_; }
@@ -50,8 +54,9 @@ class Gauges {
     template <class A>
     void archive(A& a) { a & P & v & F; }
   };
+  // The kernel-weighted sums w, wP, wv, wF of one gauge.
   template <int D>
-  Reading read(const sph::ParticleSet<D>& p, double x) const;
+  std::array<double, 4> sums(const sph::ParticleSet<D>& p, double x) const;
 
   std::vector<double> depth_, x_;  // initial depth, current position (mm)
   double interval_;

@@ -54,9 +54,9 @@ struct GaugeObserver : Observer<D> {
     written_ = gauges.rows();
   }
 
-  void started(const Simulation<D>& s) override { gauges.sample(s.particles(), 0.0); }
+  void started(const Simulation<D>& s) override { gauges.sample(s.particles(), 0.0, s.comm()); }
   void stepped(const Simulation<D>& s) override {
-    gauges.sample(s.particles(), s.time());
+    gauges.sample(s.particles(), s.time(), s.comm());
     if (flush_interval_ > 0 && s.time() >= next_flush_ - 1e-12) {
       flush();
       next_flush_ = (std::floor(s.time() / flush_interval_ + 1e-9) + 1) * flush_interval_;
@@ -112,12 +112,16 @@ struct PairingObserver : Observer<D> {
         best = a;
       }
     const double dx0 = s.scene().spacing;
-    if (!(closest[best] / dx0 < f.min_over_dx)) return;
-    f.min_over_dx = closest[best] / dx0;
+    // Over ranks: the nearest pair's rank describes its particle to the others.
+    const auto [nearest, rank] = s.comm().min_location(d);
+    if (!(nearest / dx0 < f.min_over_dx)) return;
+    f.min_over_dx = nearest / dx0;
     f.t_us = s.time();
-    f.particle = fmt::format("id {} (material {}{}) at x = {} mm", p.id[best], p.material[best],
-                             !p.failed.empty() && p.failed[best] ? ", failed" : "",
-                             vector_text<D>(p.x[best]));
+    std::string text;
+    if (rank == s.comm().rank())
+      text = fmt::format("id {} (material {}{}) at x = {} mm", p.id[best], p.material[best],
+                         !p.failed.empty() && p.failed[best] ? ", failed" : "", vector_text<D>(p.x[best]));
+    f.particle = s.comm().broadcast(text, rank);
   }
 };
 
@@ -129,8 +133,9 @@ struct SnapshotObserver : Observer<D> {
   // The adaptive grid's leaves beside the particles (RUN_DIR/grid), when a stage has one.
   std::optional<io::SnapshotSeries> grid;
   std::function<std::optional<io::SnapshotData>(double)> grid_of;
-  SnapshotObserver(std::string dir, double interval_us, double t_end_us)
-      : series(std::move(dir)), interval(interval_us), t_end(t_end_us) {}
+  // `comm`: the ranks that write each snapshot together (one file; io/snapshot.hpp).
+  SnapshotObserver(std::string dir, double interval_us, double t_end_us, MPI_Comm comm = MPI_COMM_SELF)
+      : series(std::move(dir), "particles", comm), interval(interval_us), t_end(t_end_us) {}
 
   void add_grid(std::string dir, std::function<std::optional<io::SnapshotData>(double)> source) {
     grid.emplace(std::move(dir), "grid");
@@ -174,7 +179,7 @@ struct ProgressObserver : Observer<D> {
 
   void stepped(const Simulation<D>& s) override {
     const auto& r = s.reaction();
-    const bool shown = progress.update(s.time(), s.steps(), s.dt(), s.particles().n_real, wall(),
+    const bool shown = progress.update(s.time(), s.steps(), s.dt(), s.particles_total(), wall(),
                                        r ? r->max_F() : -1);
     if (shown && r)
       log(fmt::format("  burn sub-steps: this step max {}, run max {}, mean {:.3f} per "
@@ -183,7 +188,7 @@ struct ProgressObserver : Observer<D> {
   }
   void finished(const Simulation<D>& s) override {
     const auto& r = s.reaction();
-    progress.finish(s.time(), s.steps(), s.dt(), s.particles().n_real, wall(), r ? r->max_F() : -1);
+    progress.finish(s.time(), s.steps(), s.dt(), s.particles_total(), wall(), r ? r->max_F() : -1);
   }
 };
 

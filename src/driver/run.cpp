@@ -15,6 +15,7 @@
 
 #include "src/deck/config.hpp"
 #include "src/diagnostics/compare.hpp"
+#include "parallel/session.hpp"
 #include "src/driver/checkpoint.hpp"
 #include "src/driver/estimate.hpp"
 #include "src/driver/interrupt.hpp"
@@ -35,7 +36,7 @@ struct Totals {
 };
 
 template <int D>
-Totals totals(const sph::ParticleSet<D>& p) {
+Totals totals(const sph::ParticleSet<D>& p, const parallel::Comm& comm) {
   Totals t;
   for (std::size_t a = 0; a < p.n_real; ++a) {
     const double ke = 0.5 * p.m[a] * p.v[a].squaredNorm();
@@ -44,7 +45,82 @@ Totals totals(const sph::ParticleSet<D>& p) {
     t.kinetic += ke;
     t.energy += ke + p.m[a] * p.e[a];
   }
-  return t;
+  if (!comm.distributed()) return t;
+  std::vector<double> v{t.mass, t.momentum, t.energy, t.kinetic};
+  comm.sum(v);
+  return {v[0], v[1], v[2], v[3]};
+}
+
+// A distributed run's setup step that only the first rank takes (the directory, the
+// resource check): its failure becomes every rank's, as the same kind of error, so that all
+// exit alike and none waits for the others.
+template <class F>
+void on_first_rank(const parallel::Comm& comm, F&& f) {
+  if (!comm.distributed()) return f();
+  int kind = 0;
+  std::string what;
+  std::exception_ptr error;
+  if (comm.root()) {
+    try {
+      f();
+    } catch (const deck::DeckError& e) {
+      kind = 1, what = e.what(), error = std::current_exception();
+    } catch (const io::DirectoryRefusal& e) {
+      kind = 2, what = e.what(), error = std::current_exception();
+    } catch (const io::OutputError& e) {
+      kind = 3, what = e.what(), error = std::current_exception();
+    } catch (const ResourceRefusal& e) {
+      kind = 4, what = e.what(), error = std::current_exception();
+    } catch (const std::exception& e) {
+      kind = 5, what = e.what(), error = std::current_exception();
+    }
+  }
+  kind = static_cast<int>(comm.max(static_cast<long>(kind)));
+  what = comm.broadcast(what, 0);
+  if (error) std::rethrow_exception(error);
+  switch (kind) {
+    case 0: return;
+    case 1: throw deck::DeckError(what);
+    case 2: throw io::DirectoryRefusal(what);
+    case 3: throw io::OutputError(what);
+    case 4: throw ResourceRefusal(what);
+    default: throw std::runtime_error(what);
+  }
+}
+
+// What a distributed run cannot do yet, refused before it starts.
+void check_distributable(const RunConfig& cfg, const RunOptions& opt) {
+  auto refuse = [](const std::string& what) {
+    throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
+  };
+  if (cfg.resolution != RunConfig::Resolution::standard)
+    refuse("has no regularised or adaptive resolution yet (resolution.mode must be \"standard\")");
+  if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
+  if (opt.restart) refuse("writes no checkpoint yet, so it cannot --restart");
+  if (cfg.scene.dimension == 1)
+    refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
+           "study's cases with ignis sweep --jobs or --launcher)");
+}
+
+// The decomposition's figures over the ranks, for the summary.
+template <int D>
+io::Json parallel_figures(const Simulation<D>& sim) {
+  const auto& c = sim.comm();
+  io::Json j(io::Json::Object{});
+  j.set("ranks", c.size());
+  const auto* d = sim.decomposition();
+  if (!d) return j;
+  const auto& st = d->stats();
+  const double steps = std::max(1.0, static_cast<double>(sim.steps()));
+  const double n = static_cast<double>(sim.particles().n_real);
+  j.set("migrations", st.migrations);
+  j.set("repartitions", st.repartitions);
+  j.set("halo_per_evaluation_mean", c.sum(st.fills > 0 ? st.halo_particles / st.fills : 0.0));
+  j.set("bytes_sent_per_step", c.sum(st.bytes_sent) / steps);
+  j.set("particles_migrated", c.sum(st.migrated));
+  j.set("particles_per_rank_max", c.max(n));
+  j.set("particles_per_rank_min", c.min(n));
+  return j;
 }
 
 template <int D>
@@ -229,27 +305,33 @@ MovingDomain<D>* add_open_domain(Simulation<D>& sim, const RunConfig& cfg,
 
 template <int D>
 RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::string& out_dir,
-                     std::FILE* out, const RunOptions& opt) {
+                     std::FILE* out, const RunOptions& opt, const parallel::Comm& comm) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::function<double()> wall = [wall0] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
-  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction);
+  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction, comm,
+                    cfg.parallel);
   const auto& p = sim.particles();
 
-  io::RunDirectory dir(out_dir, opt.restart ? io::DirectoryUse::resume
-                                : opt.overwrite ? io::DirectoryUse::overwrite
-                                                : io::DirectoryUse::fresh);
+  std::optional<io::RunDirectory> directory;
+  on_first_rank(comm, [&] {
+    directory.emplace(out_dir, opt.restart ? io::DirectoryUse::resume
+                               : opt.overwrite ? io::DirectoryUse::overwrite
+                                               : io::DirectoryUse::fresh);
+  });
+  if (!directory) directory.emplace(io::RunDirectory::inert(out_dir));
+  io::RunDirectory& dir = *directory;
   GaugeObserver<D> gauges(diagnostics::Gauges(cfg.gauge_depths, cfg.gauge_interval,
                                               cfg.gauges_follow_material, sim.scene().gauge_material));
   using Table = diagnostics::Gauges::Table;
   std::vector<std::pair<Table, std::string>> gauge_files = {
       {Table::pressure, dir.file("gauges.csv")}, {Table::pressure_max, dir.file("gauges_max.csv")}};
   if (sim.reaction()) gauge_files.emplace_back(Table::burn_fraction, dir.file("gauges_F.csv"));
-  gauges.stream_to(gauge_files, cfg.snapshot_interval, !opt.restart);
+  if (dir.writes()) gauges.stream_to(gauge_files, cfg.snapshot_interval, !opt.restart);
   PairingObserver<D> pairing;
   std::optional<SnapshotObserver<D>> snaps;
-  if (cfg.snapshots) snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end);
+  if (cfg.snapshots) snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end, comm.get());
 
   if (auto* adaptive = add_resolution_stage(sim, cfg, [&dir](const std::string& l) { dir.log(l); }); adaptive && snaps)
     snaps->add_grid(dir.file("grid"), [adaptive](double t) { return adaptive->grid_snapshot(t); });
@@ -267,11 +349,14 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
     dir.log(fmt::format("ignis run {} --restart {}: continued from the checkpoint at t = {:.6g} us, "
                         "step {}", deck.source(), out_dir, sim.time(), sim.steps()));
   } else {
-    start = totals(p);
+    start = totals(p, comm);
     dir.log(fmt::format("ignis run {}  ->  {}", deck.source(), out_dir));
     dir.log(fmt::format("{}, dx = {:.4g} um, h = {:.4g} um", scene_line(sim.scene()),
                         cfg.scene.dx * 1e3, cfg.scene.dx * cfg.scene.h_over_dx * 1e3));
     for (const auto& fact : sim.scene().facts) dir.log(fact);
+    if (comm.distributed())
+      dir.log(fmt::format("distributed over {} ranks ({} particles on the first); no checkpoint is "
+                          "written (output.checkpoint_interval_s is not used)", comm.size(), p.n_real));
     if (sim.reaction())
       dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
                           sim.reaction()->F0max(), cfg.reaction.substeps_max,
@@ -287,7 +372,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                      wall, [&dir](const std::string& l) { dir.log(l); });
     sim.add_observer(&*progress);
   }
-  sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
+  if (!comm.distributed()) sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
 
   RunOutcome outcome;
   auto fail = [&outcome](std::string why) {
@@ -297,7 +382,8 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   };
   try {
     sim.run_until(cfg.t_end, [&](const Simulation<D>& s) {
-      if (stop_signal() != 0) return true;
+      // Every rank stops at the same step, whichever got the signal first.
+      if (comm.any(stop_signal() != 0)) return true;
       if (!(cfg.reaction.stop_at_detonation && s.reaction() && s.reaction()->detonated())) return false;
       dir.log(fmt::format("detonation at t = {:.6g} us: stopped (reaction.stop_at_detonation)", s.time()));
       return true;
@@ -319,7 +405,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                                 "checkpoint (ignis run DECK --restart {}) and summary.json follow",
                                 signal_name(stop_signal()), sim.steps(), sim.time(), out_dir));
     try {
-      checkpoint.save();  // before the last snapshot, which is not on the series' schedule
+      if (!comm.distributed()) checkpoint.save();  // before the last snapshot, which is not on the series' schedule
     } catch (const std::exception& e) {
       dir.log_quietly(std::string("cannot write the checkpoint: ") + e.what());
     }
@@ -333,20 +419,23 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   outcome.wall_s = wall_before + wall();
   if (outcome.exit_code != 0) dir.log_quietly("FAILED: " + outcome.exit);
 
-  const Totals end = totals(p);
+  const Totals end = totals(p, comm);
   io::RunFigures f;
   f.wall_s = outcome.wall_s;
   f.steps = outcome.steps;
   f.t_end_us = sim.time();
-  f.particles = p.n_real;
+  f.particles = sim.particles_total();
   f.particles_initial = sim.particles_initial();
-  f.particles_max = std::max(sim.particles_max(), p.n_real);
+  f.particles_max = std::max(sim.particles_max(), f.particles);
   f.particles_mean = sim.particles_mean();
   f.particle_steps = sim.particle_steps();
   f.dimension = D;
   f.threads = cfg.threads;
-  f.neighbours_mean = sim.work().neighbours.mean();
-  f.rest_skipped = sim.work().rest.skipped_fraction();
+  f.neighbours_mean = !comm.distributed() ? sim.work().neighbours.mean()
+                      : comm.sum(sim.work().neighbours.mean() * static_cast<double>(p.n_real)) /
+                            std::max(1.0, static_cast<double>(f.particles));
+  f.rest_skipped = comm.sum(sim.work().rest.skipped_total) / std::max(1.0, comm.sum(sim.work().rest.evaluated));
+  if (comm.distributed()) f.parallel = parallel_figures(sim);
   f.drift_mass = relative(end.mass, start.mass, start.mass);
   f.drift_momentum = relative(end.momentum, start.momentum, std::abs(start.momentum));
   f.drift_energy = relative(end.energy, start.energy, start.kinetic);
@@ -363,10 +452,12 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   // unless every particle was skipped.
   const auto& closest = sim.work().rates.closest;
   const double dx0 = sim.scene().spacing;
-  if (!closest.empty() && sim.work().neighbours.skipped < p.n_real) {
-    f.end_closest_over_dx = *std::min_element(closest.begin(), closest.end()) / dx0;
-    f.end_close_particles = std::count_if(closest.begin(), closest.end(),
-                                          [dx0](double d) { return d < 0.2 * dx0; });
+  const bool some = !closest.empty() && sim.work().neighbours.skipped < p.n_real;
+  if (comm.any(some)) {
+    const double nearest = some ? *std::min_element(closest.begin(), closest.end()) : std::numeric_limits<double>::infinity();
+    f.end_closest_over_dx = comm.min(nearest) / dx0;
+    f.end_close_particles = comm.sum(static_cast<long>(std::count_if(
+        closest.begin(), closest.end(), [dx0](double d) { return d < 0.2 * dx0; })));
   }
   std::optional<io::ReactionFigures> rx;
   if (sim.reaction()) rx = reaction_figures(*sim.reaction(), cfg.reaction);
@@ -404,13 +495,18 @@ std::string wall_text(double s) {
 
 RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out,
                           const RunOptions& opt) {
-  const RunConfig cfg = make_config(deck);
+  const parallel::Comm comm = parallel::launched_world();
+  const RunConfig cfg = make_config(deck, comm.distributed());
   omp_set_num_threads(cfg.threads);
-  if (!opt.force && !opt.restart) check_resources(estimate_run(cfg), cfg, out_dir);
+  if (comm.distributed()) check_distributable(cfg, opt);
+  // The estimate is the whole run's, against one machine's memory: a distributed run's
+  // ranks share it only when they share the machine, so it is checked there alone.
+  if (!opt.force && !opt.restart && !comm.distributed()) check_resources(estimate_run(cfg), cfg, out_dir);
+  if (!comm.root()) out = nullptr;  // one progress line
   switch (cfg.scene.dimension) {
-    case 1: return run_scene<1>(deck, cfg, out_dir, out, opt);
-    case 2: return run_scene<2>(deck, cfg, out_dir, out, opt);
-    default: return run_scene<3>(deck, cfg, out_dir, out, opt);
+    case 1: return run_scene<1>(deck, cfg, out_dir, out, opt, comm);
+    case 2: return run_scene<2>(deck, cfg, out_dir, out, opt, comm);
+    default: return run_scene<3>(deck, cfg, out_dir, out, opt, comm);
   }
 }
 

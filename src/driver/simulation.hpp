@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "parallel/comm.hpp"
+#include "parallel/domain.hpp"
 #include "particles/time_step.hpp"
 #include "src/deck/config.hpp"
 #include "src/io/particle_archive.hpp"
@@ -41,6 +43,12 @@ struct StepSettings {
 struct StepFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// In a distributed run: another rank's step failed (its message), so this one stops too.
+struct PeerFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 
 template <int D>
 class Simulation;
@@ -75,9 +83,12 @@ class Simulation {
  public:
   // `reaction`: the deck's reaction settings, applied when enabled and the scene has an
   // explosive to burn.
+  // `comm`: the ranks of a distributed run (2D and 3D), each of which built the same whole
+  // scene; each keeps its share.
   Simulation(Scene<D> scene, const sph::SphParams& prm, const StepSettings& settings,
-             const ReactionConfig& reaction = {})
-      : scene_(std::move(scene)), prm_(prm), settings_(settings) {
+             const ReactionConfig& reaction = {}, parallel::Comm comm = {},
+             const ParallelSettings& par = {})
+      : scene_(std::move(scene)), prm_(prm), settings_(settings), comm_(comm), par_(par) {
     auto& p = scene_.particles;
     prm_.materials = scene_.materials.pair_properties();
     init_dissipation();
@@ -89,7 +100,9 @@ class Simulation {
     }
     scene_.materials.derive(p);
     sph::rest_state_of(p, prm_.materials);
-    particles_initial_ = particles_max_ = p.n_real;
+    if constexpr (D > 1) p.evaluated.assign(p.size(), {});  // their reorders re-evaluate at it
+    if (comm_.distributed() || par_.decompose_one_rank) distribute();
+    particles_initial_ = particles_max_ = n_total_ = count_all();
   }
 
   void add_stage(std::unique_ptr<Stage<D>> s) { stages_.push_back(std::move(s)); }
@@ -99,8 +112,9 @@ class Simulation {
   // state. Throws UnphysicalState as a step does.
   void start() {
     for (auto& s : stages_) s->at_start(*this);
-    particles_initial_ = particles_max_ = scene_.particles.n_real;  // as the stages left them
+    particles_initial_ = particles_max_ = n_total_ = count_all();  // as the stages left them
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
+    settle_failures();
     started_ = true;
     for (auto* o : observers_) o->started(*this);
   }
@@ -113,14 +127,23 @@ class Simulation {
   }
 
   // After a stage changed the particle set: its rates anew.
-  void reevaluate() { sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive()); }
+  void reevaluate() {
+    sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
+    settle_failures();
+  }
 
   // One step, at most to t_limit. Throws UnphysicalState or StepFailure.
   void step(double t_limit) {
     if (!started_) start();
     for (auto& s : stages_) s->before_step(*this);
     auto& p = scene_.particles;
-    double dt = sph::stable_dt(p, work_.rates, settings_.cfl);
+    double dt = comm_.min(sph::stable_dt(p, work_.rates, settings_.cfl));
+    if (domain_ && domain_->must_migrate(p, work_.rates, dt, par_.migrate_every)) {
+      sph::reorder_and_evaluate(p, work_, prm_, scene_.boundaries, derive(),
+                                [this](sph::ParticleSet<D>& q) { domain_->migrate(q); });
+      settle_failures();
+      dt = comm_.min(sph::stable_dt(p, work_.rates, settings_.cfl));
+    }
     if (steps_ == 0 && settings_.first_dt > 0) dt = std::min(dt, settings_.first_dt);
     if (steps_ > 0) dt = std::min(dt, dt_ * settings_.dt_growth);
     if (steps_ == 0) dt_first_ = dt;
@@ -138,15 +161,18 @@ class Simulation {
       for (auto& s : stages_) any = s->insert_held(*this, q) || any;
       return any;
     });
+    settle_failures();
     t_ += dt_;
     ++steps_;
+    if (domain_) domain_->stepped();
     if (reaction_) {
-      reaction_->burn(p, work_.neighbours, dt_, t_);
+      reaction_->burn(p, work_.neighbours, dt_, t_, comm_);
       sph::refresh_ghosts(p);
     }
-    particle_time_ += dt_ * static_cast<double>(p.n_real);
-    particle_steps_ += static_cast<double>(p.n_real);
-    particles_max_ = std::max(particles_max_, p.n_real);
+    const std::size_t n = n_total_ = count_all();
+    particle_time_ += dt_ * static_cast<double>(n);
+    particle_steps_ += static_cast<double>(n);
+    particles_max_ = std::max(particles_max_, n);
     for (auto* o : observers_) o->stepped(*this);
   }
 
@@ -198,6 +224,11 @@ class Simulation {
   const sph::SphParams& params() const { return prm_; }
   const sph::StepWorkspace<D>& work() const { return work_; }
   const std::optional<Reaction>& reaction() const { return reaction_; }
+  const parallel::Comm& comm() const { return comm_; }
+  // The decomposition of a distributed run (null: serial).
+  const parallel::Decomposition<D>* decomposition() const { return domain_.get(); }
+  // The real particles of all ranks after the last step.
+  std::size_t particles_total() const { return n_total_; }
   double time() const { return t_; }
   double dt() const { return dt_; }
   long steps() const { return steps_; }
@@ -207,14 +238,72 @@ class Simulation {
   double particle_steps() const { return particle_steps_; }
   // The time mean of the particle count.
   double particles_mean() const {
-    return t_ > 0 ? particle_time_ / t_ : static_cast<double>(scene_.particles.n_real);
+    return t_ > 0 ? particle_time_ / t_ : static_cast<double>(n_total_);
   }
 
  private:
-  auto derive() const {
+  std::size_t count_all() const {  // collective
+    const auto n = static_cast<std::uint64_t>(scene_.particles.n_real);
+    return static_cast<std::size_t>(comm_.sum(n));
+  }
+  // In a distributed run a failing state is kept until the step's end, where every rank
+  // learns of it (settle_failures): thrown at once, it would leave the other ranks waiting
+  // in the step's next exchange.
+  auto derive() {
     return [this](sph::ParticleSet<D>& q, const std::uint8_t* unchanged) {
-      scene_.materials.derive(q, unchanged);
+      if (!comm_.distributed()) return scene_.materials.derive(q, unchanged);
+      try {
+        scene_.materials.derive(q, unchanged);
+      } catch (const UnphysicalState&) {
+        if (!failure_) failure_ = std::current_exception();
+      }
     };
+  }
+  // Every rank throws when one failed: that one its own error, the others a PeerFailure
+  // with its message. Collective.
+  void settle_failures() {
+    if (!comm_.distributed() || !comm_.any(failure_ != nullptr)) return;
+    std::string what;
+    if (failure_) {
+      try {
+        std::rethrow_exception(failure_);
+      } catch (const std::exception& e) {
+        what = e.what();
+      }
+    }
+    const int first = comm_.min_location(failure_ ? 0.0 : 1.0).second;
+    what = comm_.broadcast(what, first);
+    if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+    throw PeerFailure(fmt::format("rank {}: {}", first, what));
+  }
+  void distribute() {
+    if constexpr (D == 1) {
+      throw std::invalid_argument(
+          "a 1D run is not distributed (its 10^3-10^4 particles run in seconds on one core): "
+          "run it on one rank, and spread a 1D study's cases with ignis sweep --jobs or --launcher");
+    } else {
+      if (!scene_.boundaries.periodic.empty())
+        throw std::invalid_argument("a distributed run has no periodic directions yet: run this scene on one rank");
+      auto& p = scene_.particles;
+      std::array<double, D> lo, hi;
+      double h_max = 0;
+      for (int k = 0; k < D; ++k) {
+        lo[k] = std::numeric_limits<double>::infinity();
+        hi[k] = -lo[k];
+      }
+      for (std::size_t a = 0; a < p.n_real; ++a) {
+        h_max = std::max(h_max, p.h[a]);
+        for (int k = 0; k < D; ++k) {
+          lo[k] = std::min(lo[k], p.x[a][k]);
+          hi[k] = std::max(hi[k], p.x[a][k]);
+        }
+      }
+      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance);
+      d->distribute(p);
+      work_.halo = d.get();
+      work_.sort_interval = 0;  // the migrations reorder
+      domain_ = std::move(d);
+    }
   }
   // The specific energy of a material's particles at t = 0 (the pellet starts at rest in one
   // state).
@@ -248,13 +337,17 @@ class Simulation {
   Scene<D> scene_;
   sph::SphParams prm_;
   StepSettings settings_;
+  parallel::Comm comm_;
+  ParallelSettings par_;
+  std::unique_ptr<parallel::Decomposition<D>> domain_;
+  std::exception_ptr failure_;
   sph::StepWorkspace<D> work_;
   std::optional<Reaction> reaction_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;
   std::vector<Observer<D>*> observers_;
   bool started_ = false;
   double t_ = 0, dt_ = 0, dt_first_ = 0, particle_time_ = 0, particle_steps_ = 0;
-  std::size_t particles_initial_ = 0, particles_max_ = 0;
+  std::size_t particles_initial_ = 0, particles_max_ = 0, n_total_ = 0;
   long steps_ = 0;
 };
 

@@ -154,7 +154,15 @@ RunDirectory::RunDirectory(std::string path, DirectoryUse use) : path_(std::move
   log_ = StreamFile(file("log.txt"), "");
 }
 
+RunDirectory RunDirectory::inert(std::string path) {
+  RunDirectory d;
+  d.path_ = std::move(path);
+  d.writes_ = false;
+  return d;
+}
+
 void RunDirectory::log(const std::string& line) {
+  if (!writes_) return;
   log_.append(line + "\n");
   log_.flush();
 }
@@ -167,10 +175,12 @@ void RunDirectory::log_quietly(const std::string& line) noexcept {
 }
 
 void RunDirectory::write(const std::string& name, const std::string& content) const {
+  if (!writes_) return;
   write_file_atomically(file(name), content);
 }
 
 void RunDirectory::remove(const std::string& name) const {
+  if (!writes_) return;
   std::error_code ec;
   std::filesystem::remove(file(name), ec);
 }

@@ -67,6 +67,10 @@ enum class DirectoryUse {
 class RunDirectory {
  public:
   RunDirectory(std::string path, DirectoryUse use);
+  // A distributed run's ranks other than the first: the same paths, and every write,
+  // log line and removal left to the first rank (nothing of the disk is touched).
+  static RunDirectory inert(std::string path);
+  bool writes() const { return writes_; }
   const std::string& path() const { return path_; }
   std::string file(const std::string& name) const { return path_ + "/" + name; }
   // Appends a line to log.txt, flushed: a killed run keeps what was logged.
@@ -78,8 +82,10 @@ class RunDirectory {
   void remove(const std::string& name) const;  // a file of the run, if there
 
  private:
+  RunDirectory() = default;
   std::string path_;
   StreamFile log_;
+  bool writes_ = true;
 };
 
 // Whether a directory holds an ignis run (its log.txt or summary.json).

@@ -91,6 +91,7 @@ Json summary_json(const deck::Deck& deck, const RunFigures& f) {
   d.set("energy", f.drift_energy);
   s.set("drift", std::move(d));
   if (f.domain) s.set("open_domain", *f.domain);
+  if (f.parallel) s.set("parallel", *f.parallel);
   s.set("exit", f.exit);
   return s;
 }

@@ -57,6 +57,7 @@ struct RunFigures {
   long end_close_particles = 0;
   const ReactionFigures* reaction = nullptr;  // null: an inert run
   std::optional<Json> domain;  // the open boundaries' ledger (src/driver/moving_domain.hpp)
+  std::optional<Json> parallel;  // a distributed run's ranks and decomposition (parallel/)
   std::string exit = "ok";
 };
 

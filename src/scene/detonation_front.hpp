@@ -19,6 +19,7 @@
 #include <cmath>
 #include <vector>
 
+#include "parallel/comm.hpp"
 #include "particles/particle_set.hpp"
 
 namespace ignis {
@@ -37,7 +38,7 @@ class DetonationFront {
 
   // After a step that ended at time t.
   template <int D>
-  void observe(const sph::ParticleSet<D>& p, double t) {
+  void observe(const sph::ParticleSet<D>& p, double t, const parallel::Comm& comm = {}) {
     double X = front_;
     for (std::size_t a = 0; a < p.n_real; ++a) {
       if (p.material[a] != pellet_ || p.P[a] < c_.P_front || p.x0[a][0] <= X) continue;
@@ -45,6 +46,7 @@ class DetonationFront {
         if (p.x0[a].template tail<D - 1>().norm() > 2.0 * p.h[a]) continue;
       X = p.x0[a][0];
     }
+    X = comm.max(X);  // the deepest over all ranks
     if (X > front_) advance_to(X, t);
   }
 

@@ -1,6 +1,8 @@
 #include "src/scene/reaction.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "particles/kernel.hpp"
@@ -37,7 +39,7 @@ double Reaction::t_det() const {
 
 template <int D>
 void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
-                    double t) {
+                    double t, const parallel::Comm& comm) {
   const auto crossing = cfg_.land_on_F0max ? materials::F0maxCrossing::land
                                            : materials::F0maxCrossing::step_over;
   const double rho_ignite = eos_.unreacted.rho0 * (1.0 + ig_.a);
@@ -63,19 +65,24 @@ void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours
       step_max = std::max<long>(step_max, r.n_sub);
     }
   }
-  stats_.sum += n_sub_sum;
-  stats_.count += reacting;
+  step_max = comm.max(step_max);
+  stats_.sum += comm.sum(n_sub_sum);
+  stats_.count += comm.sum(reacting);
   if (cfg_.smoothing) smooth(p, neighbours, F_old_);
   stats_.max = std::max(stats_.max, step_max);
   stats_.step_max_sum += static_cast<double>(step_max);
   ++stats_.steps;
   last_step_max_ = step_max;
+  double max_F = max_F_, burnt_at = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < p.n_real; ++a) {
     if (p.material[a] != pellet_) continue;
-    max_F_ = std::max(max_F_, p.F[a]);
-    if (!first_burnt_.detonated && p.F[a] >= 1.0) first_burnt_ = {true, p.x0[a][0], t};
+    max_F = std::max(max_F, p.F[a]);
+    if (!first_burnt_.detonated && p.F[a] >= 1.0 && std::isinf(burnt_at)) burnt_at = p.x0[a][0];
   }
-  front_.observe(p, t);
+  max_F_ = comm.max(max_F);
+  // The first burnt particle in this rank's order; over ranks, the shallowest of theirs.
+  if (!first_burnt_.detonated && !std::isinf(burnt_at = comm.min(burnt_at))) first_burnt_ = {true, burnt_at, t};
+  front_.observe(p, t, comm);
 }
 
 // Section 4.3: F replaced by its Shepard average (Eq. 2.5) over pellet neighbours, where
@@ -114,7 +121,7 @@ double Reaction::f_d() const { return detonated() ? cfg_.L0 / L_run() : max_F_ -
 }  // namespace ignis
 
 namespace ignis {
-template void Reaction::burn<1>(sph::ParticleSet<1>&, const sph::NeighbourList&, double, double);
-template void Reaction::burn<2>(sph::ParticleSet<2>&, const sph::NeighbourList&, double, double);
-template void Reaction::burn<3>(sph::ParticleSet<3>&, const sph::NeighbourList&, double, double);
+template void Reaction::burn<1>(sph::ParticleSet<1>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
+template void Reaction::burn<2>(sph::ParticleSet<2>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
+template void Reaction::burn<3>(sph::ParticleSet<3>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
 }  // namespace ignis

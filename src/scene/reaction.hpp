@@ -12,6 +12,7 @@
 #pragma once
 #include <vector>
 
+#include "parallel/comm.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "src/deck/config.hpp"
@@ -42,9 +43,10 @@ class Reaction {
 
   // Burns every real pellet particle over dt at its post-step (rho, e); updates F and P.
   // `neighbours` (the step's last lists) are used only by the optional smoothing.
+  // In a distributed run the figures are reduced over `comm`'s ranks.
   template <int D>
   void burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
-            double t_end_of_step);
+            double t_end_of_step, const parallel::Comm& comm = {});
 
   double max_F() const { return max_F_; }
   // By the deck's rule.

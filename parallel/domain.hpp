@@ -1,0 +1,420 @@
+// A distributed run's domain decomposition (2D and 3D): the partition of grid/partition.hpp
+// decides which rank owns a particle (the one owning the leaf its position lies in), the
+// halo (particles/halo.hpp) brings each rank copies of the other ranks' particles within
+// the kernel's reach, and migration hands particles to their new owners.
+//
+// The partition's leaves are cut = reach + 2 skin wide: at its last migration every particle
+// lay in one of its owner's leaves, and it is migrated again before it strays more than
+// `skin` from them (must_migrate, which predicts the step's drift). Two particles within
+// reach then lie in leaves that touch, so the other rank is in this rank's ghost layer, and
+// a particle is sent to a neighbour when it lies within reach + skin of one of that
+// neighbour's leaves next to it. The halo is chosen anew at every evaluation from the
+// positions of then; particles change ranks only at migrations, which reorder them and
+// cost one evaluation (Simulation::step).
+//
+// Every exchange goes to the ranks next to this one only, except a migration after a
+// repartition, where a particle may go to any rank (MPI_Alltoallv).
+#pragma once
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "grid/partition.hpp"
+#include "parallel/comm.hpp"
+#include "particles/halo.hpp"
+#include "particles/particle_set.hpp"
+#include "particles/rates.hpp"
+
+namespace ignis::parallel {
+
+// What the decomposition did, for the summary and the scaling figures.
+struct DomainStats {
+  long migrations = 0, repartitions = 0, fills = 0, exchanges = 0;
+  double bytes_sent = 0;        // by this rank, over the run
+  double halo_particles = 0;    // summed over fills
+  double migrated = 0;          // particles sent at migrations
+};
+
+// What the simulation asks of a decomposition beside the halo.
+template <int D>
+struct Decomposition : sph::Halo<D> {
+  // Whether a migration must come before a step of dt with these rates. Collective.
+  virtual bool must_migrate(const sph::ParticleSet<D>& p, const sph::Rates<D>& r, double dt,
+                            long every) const = 0;
+  // Particles to their owners (ghosts dropped); they are to be reordered and evaluated.
+  virtual void migrate(sph::ParticleSet<D>& p) = 0;
+  virtual void stepped() = 0;
+  virtual const DomainStats& stats() const = 0;
+};
+
+template <int D>
+class Domain final : public Decomposition<D> {
+ public:
+  using Set = sph::ParticleSet<D>;
+  using Point = std::array<double, D>;
+
+  // `lo`, `hi`: the box the partition's brick covers (particles outside it belong to the
+  // nearest boundary leaf); `reach`: the kernel's largest support over the run so far.
+  // `imbalance`: a migration repartitions when the heaviest rank's weight exceeds the mean
+  // by more than this fraction. Collective.
+  Domain(Comm comm, const Point& lo, const Point& hi, double reach, double imbalance)
+      : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance) {
+    build(reach);
+  }
+
+  const grid::Partition<D>& partition() const { return *partition_; }
+  const DomainStats& stats() const override { return stats_; }
+  double reach() const { return reach_; }
+  double skin() const { return skin_; }
+
+  // A set that every rank built whole (the scene): split by weight, each rank keeps its
+  // share. Collective.
+  void distribute(Set& p) {
+    present_ = present_fields(p);
+    std::vector<int> w(partition_->leaves().size(), 0);
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
+    partition_->repartition(w);
+    neighbours_ = partition_->neighbours();
+    index_mirrors();
+    std::vector<std::uint32_t> mine;
+    for (std::uint32_t a = 0; a < p.n_real; ++a)
+      if (partition_->owner(point(p.x[a])) == comm_.rank()) mine.push_back(a);
+    p = sph::subset(p, mine);
+  }
+
+  // Whether a migration must come before a step of dt with these rates: a particle would
+  // stray more than the skin from its owner's leaves, the kernel outgrew the reach, or
+  // `every` steps passed since the last one (the particles' order decays). Collective.
+  bool must_migrate(const Set& p, const sph::Rates<D>& r, double dt, long every) const override {
+    bool due = steps_since_ >= every;
+    double h_max = 0;
+    for (std::size_t a = 0; a < p.n_real && !due; ++a) {
+      h_max = std::max(h_max, p.h[a]);
+      const sph::Vec<D> v_half = p.v[a] + 0.5 * dt * r.dv[a];
+      const sph::Vec<D> x = p.x[a] + dt * (v_half + (r.dx[a] - p.v[a]));
+      due = stray(point(x)) > skin_;
+    }
+    due = due || 2.0 * h_max * kReachMargin > reach_;
+    return comm_.any(due);
+  }
+  void stepped() override { ++steps_since_; }
+
+  // Particles to their owners (ghosts dropped), after a repartition when the load has
+  // drifted, and a partition of wider leaves when the kernel outgrew the reach. Collective.
+  void migrate(Set& p) override {
+    p.drop_ghosts();
+    double h_max = 0;
+    for (std::size_t a = 0; a < p.n_real; ++a) h_max = std::max(h_max, p.h[a]);
+    h_max = comm_.max(h_max);
+    const bool wider = 2.0 * h_max * kReachMargin > reach_;
+    if (wider) build(2.0 * h_max * kReachMargin * kReachGrowth);
+    if (wider || imbalanced(p)) {
+      // Each rank weighs the leaves it owns: their particles first come to it.
+      send_to_owners(p);
+      std::vector<int> w(partition_->leaves().size(), 0);
+      for (std::size_t a = 0; a < p.n_real; ++a)
+        if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
+      partition_->repartition(w);
+      neighbours_ = partition_->neighbours();
+      index_mirrors();
+      ++stats_.repartitions;
+    }
+    send_to_owners(p);
+    steps_since_ = 0;
+    ++stats_.migrations;
+  }
+
+  // --- the halo (particles/halo.hpp) ---
+  void fill(Set& p) override {
+    previous_ = std::move(now_);
+    now_ = plan(p);
+    exchange_counts(now_);
+    const std::size_t n = p.n_real;
+    resize_present(p, n + now_.total);
+    p.origin.resize(now_.total);
+    p.image.assign(now_.total, sph::GhostImage<D>{});
+    for (std::size_t k = 0; k < now_.total; ++k) p.origin[k] = static_cast<std::uint32_t>(n + k);
+    p.n_halo = now_.total;
+    send_state(p, now_);
+    ++stats_.fills;
+    stats_.halo_particles += static_cast<double>(now_.total);
+  }
+  void refill(Set& p) override { send_state(p, now_); }
+  void refresh(std::byte* data, std::size_t bytes, bool previous) override {
+    const Plan& pl = previous ? previous_ : now_;
+    std::vector<std::vector<std::byte>> out(pl.ranks.size());
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) {
+      out[i].resize(pl.send[i].size() * bytes);
+      for (std::size_t j = 0; j < pl.send[i].size(); ++j)
+        std::memcpy(out[i].data() + j * bytes, data + pl.send[i][j] * bytes, bytes);
+    }
+    std::vector<std::byte> in(pl.total * bytes);
+    swap_with_neighbours(pl, out, in, bytes);
+    std::memcpy(data + pl.n_real * bytes, in.data(), in.size());
+  }
+  std::size_t size(bool previous) const override { return previous ? previous_.total : now_.total; }
+
+ private:
+  // The reach carries a margin for h's growth between migrations, and a partition rebuilt
+  // for a larger kernel is wider by a factor more, so that it is not rebuilt every step.
+  static constexpr double kReachMargin = 1.05, kReachGrowth = 1.25;
+
+  struct Plan {
+    std::vector<int> ranks;                        // the neighbours, ascending
+    std::vector<std::vector<std::uint32_t>> send;  // local particles each one gets
+    std::vector<std::size_t> recv;                 // how many it sends here
+    std::size_t n_real = 0, total = 0;             // total = sum of recv
+  };
+  // A neighbour's leaf next to one of this rank's.
+  struct Adjacent {
+    std::uint32_t neighbour;
+    grid::Box<D> box;
+  };
+
+  static Point point(const sph::Vec<D>& x) {
+    Point q;
+    for (int k = 0; k < D; ++k) q[k] = x[k];
+    return q;
+  }
+  // A particle that burns costs more than one that does not (its I&G sub-steps).
+  static int weight(const Set& p, std::size_t a) {
+    return 1 + (!p.F.empty() && p.F[a] > 0.0 && p.F[a] < 1.0 ? 1 : 0);
+  }
+
+  void build(double reach) {
+    reach_ = reach;
+    skin_ = 0.5 * reach;
+    const double cut = reach_ + 2.0 * skin_;
+    // Cubic trees about as wide as the box's narrowest side, refined to leaves of `cut`.
+    double narrow = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < D; ++k) narrow = std::min(narrow, std::max(hi_[k] - lo_[k], cut));
+    const int level = std::clamp(static_cast<int>(std::floor(std::log2(narrow / cut))), 0, 12);
+    const double tree = std::ldexp(cut, level);
+    std::array<int, D> trees{};
+    for (int k = 0; k < D; ++k)
+      trees[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / tree)));
+    partition_ = std::make_unique<grid::Partition<D>>(comm_.get(), lo_, tree, trees, level);
+    neighbours_ = partition_->neighbours();
+    index_mirrors();
+  }
+
+  // Per local leaf, the neighbours' leaves that touch it.
+  void index_mirrors() {
+    adjacent_.assign(partition_->leaves().size(), {});
+    mirror_boxes_.clear();
+    const double tol = 1e-9 * partition_->leaf_size();
+    for (std::uint32_t i = 0; i < neighbours_.size(); ++i)
+      for (std::uint32_t m : neighbours_[i].mirrors) {
+        const grid::Box<D>& own = partition_->leaves()[m];
+        mirror_boxes_.push_back(own);
+        for (const auto& g : neighbours_[i].ghosts) {
+          bool touch = true;
+          for (int k = 0; k < D; ++k) touch = touch && g.lo[k] <= own.hi[k] + tol && own.lo[k] <= g.hi[k] + tol;
+          if (touch) adjacent_[m].push_back({i, g});
+        }
+      }
+  }
+
+  // How far x lies outside this rank's leaves (0 inside). Outside, the nearest of them is
+  // on the boundary with another rank: a mirror.
+  double stray(const Point& x) const {
+    if (partition_->local_leaf(x) >= 0) return 0.0;
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& b : mirror_boxes_) d = std::min(d, b.distance(x));
+    return d;
+  }
+
+  bool imbalanced(const Set& p) const {
+    double w = 0;
+    for (std::size_t a = 0; a < p.n_real; ++a) w += weight(p, a);
+    const double heaviest = comm_.max(w), mean = comm_.sum(w) / comm_.size();
+    return mean > 0 && heaviest > (1.0 + imbalance_) * mean;
+  }
+
+  // The halo of this rank's particles now: each goes to the neighbours whose leaves lie
+  // within reach + skin of it (those next to its leaf; all of them for a stray).
+  Plan plan(const Set& p) const {
+    Plan pl;
+    pl.n_real = p.n_real;
+    for (const auto& n : neighbours_) pl.ranks.push_back(n.rank);
+    pl.send.resize(pl.ranks.size());
+    pl.recv.assign(pl.ranks.size(), 0);
+    const double cut = reach_ + skin_;
+    std::vector<std::uint32_t> last(pl.ranks.size(), std::numeric_limits<std::uint32_t>::max());
+    auto offer = [&](std::uint32_t a, std::uint32_t i, const grid::Box<D>& box, const Point& x) {
+      if (last[i] != a && box.distance(x) < cut) {
+        pl.send[i].push_back(a);
+        last[i] = a;
+      }
+    };
+    for (std::uint32_t a = 0; a < p.n_real; ++a) {
+      const Point x = point(p.x[a]);
+      const long l = partition_->local_leaf(x);
+      if (l >= 0) {
+        for (const auto& adj : adjacent_[static_cast<std::size_t>(l)]) offer(a, adj.neighbour, adj.box, x);
+      } else {
+        for (std::uint32_t i = 0; i < neighbours_.size(); ++i)
+          for (const auto& g : neighbours_[i].ghosts) offer(a, i, g, x);
+      }
+    }
+    return pl;
+  }
+
+  void exchange_counts(Plan& pl) {
+    std::vector<unsigned long> out(pl.ranks.size()), in(pl.ranks.size());
+    std::vector<MPI_Request> req;
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) {
+      out[i] = pl.send[i].size();
+      req.emplace_back();
+      MPI_Irecv(&in[i], 1, MPI_UNSIGNED_LONG, pl.ranks[i], kCountTag, comm_.get(), &req.back());
+      req.emplace_back();
+      MPI_Isend(&out[i], 1, MPI_UNSIGNED_LONG, pl.ranks[i], kCountTag, comm_.get(), &req.back());
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    pl.total = 0;
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) pl.total += pl.recv[i] = in[i];
+  }
+
+  // out[i] to neighbour i; what they send lands in `in` in neighbour order.
+  void swap_with_neighbours(const Plan& pl, const std::vector<std::vector<std::byte>>& out,
+                            std::vector<std::byte>& in, std::size_t bytes) {
+    std::vector<MPI_Request> req;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) {
+      if (pl.recv[i] > 0) {
+        req.emplace_back();
+        MPI_Irecv(in.data() + at, static_cast<int>(pl.recv[i] * bytes), MPI_BYTE, pl.ranks[i], kDataTag,
+                  comm_.get(), &req.back());
+      }
+      at += pl.recv[i] * bytes;
+      if (!out[i].empty()) {
+        req.emplace_back();
+        MPI_Isend(out[i].data(), static_cast<int>(out[i].size()), MPI_BYTE, pl.ranks[i], kDataTag,
+                  comm_.get(), &req.back());
+        stats_.bytes_sent += static_cast<double>(out[i].size());
+      }
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    ++stats_.exchanges;
+  }
+
+  // --- a particle's state as bytes: every field the run has, in the registry's order ---
+  // The fields a run has are the same on every rank (a rank without particles has empty
+  // arrays, which say nothing): agreed once, as a bit per field.
+  std::uint64_t present_fields(const Set& p) const {
+    std::uint64_t bits = 0;
+    int i = 0;
+    sph::for_each_field(p, [&](const auto& f, const auto& a) {
+      if (!f.optional || !a.empty()) bits |= 1ull << i;
+      ++i;
+    });
+    std::uint64_t all = bits;
+    if (comm_.distributed()) MPI_Allreduce(&bits, &all, 1, MPI_UINT64_T, MPI_BOR, comm_.get());
+    return all;
+  }
+  template <class F>
+  void each_present(Set& p, F&& f) const {
+    int i = 0;
+    sph::for_each_field(p, [&](const auto&, auto& a) {
+      if (present_ >> i & 1) f(a);
+      ++i;
+    });
+  }
+  std::size_t bytes_per_particle(Set& p) const {
+    std::size_t b = 0;
+    each_present(p, [&](auto& a) { b += sizeof(a[0]); });
+    return b;
+  }
+  void resize_present(Set& p, std::size_t n) const {
+    each_present(p, [&](auto& a) {
+      using T = typename std::remove_reference_t<decltype(a)>::value_type;
+      a.resize(n, sph::zero_value<T>());
+    });
+  }
+  void pack(Set& p, const std::vector<std::uint32_t>& which, std::vector<std::byte>& out) const {
+    const std::size_t bytes = bytes_per_particle(p);
+    out.resize(which.size() * bytes);
+    std::size_t offset = 0;
+    each_present(p, [&](auto& a) {
+      const std::size_t s = sizeof(a[0]);
+      for (std::size_t j = 0; j < which.size(); ++j) std::memcpy(out.data() + j * bytes + offset, &a[which[j]], s);
+      offset += s;
+    });
+  }
+  void unpack(Set& p, const std::vector<std::byte>& in, std::size_t first) const {
+    const std::size_t bytes = bytes_per_particle(p), count = in.size() / bytes;
+    std::size_t offset = 0;
+    each_present(p, [&](auto& a) {
+      const std::size_t s = sizeof(a[0]);
+      for (std::size_t j = 0; j < count; ++j) std::memcpy(&a[first + j], in.data() + j * bytes + offset, s);
+      offset += s;
+    });
+  }
+  void send_state(Set& p, const Plan& pl) {
+    std::vector<std::vector<std::byte>> out(pl.ranks.size());
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) pack(p, pl.send[i], out[i]);
+    std::vector<std::byte> in(pl.total * bytes_per_particle(p));
+    swap_with_neighbours(pl, out, in, bytes_per_particle(p));
+    unpack(p, in, pl.n_real);
+  }
+
+  // Every real particle to the rank that owns its position (any rank: MPI_Alltoallv).
+  void send_to_owners(Set& p) {
+    const int ranks = comm_.size(), me = comm_.rank();
+    std::vector<std::vector<std::uint32_t>> to(static_cast<std::size_t>(ranks));
+    std::vector<std::uint32_t> keep;
+    for (std::uint32_t a = 0; a < p.n_real; ++a) {
+      const int o = partition_->owner(point(p.x[a]));
+      (o == me ? keep : to[static_cast<std::size_t>(o)]).push_back(a);
+    }
+    const std::size_t bytes = bytes_per_particle(p);
+    std::vector<int> send_n(ranks), recv_n(ranks), send_at(ranks + 1, 0), recv_at(ranks + 1, 0);
+    std::vector<std::byte> out;
+    for (int r = 0; r < ranks; ++r) {
+      std::vector<std::byte> part;
+      pack(p, to[static_cast<std::size_t>(r)], part);
+      out.insert(out.end(), part.begin(), part.end());
+      send_n[r] = static_cast<int>(part.size());
+      send_at[r + 1] = send_at[r] + send_n[r];
+      stats_.migrated += static_cast<double>(to[static_cast<std::size_t>(r)].size());
+    }
+    MPI_Alltoall(send_n.data(), 1, MPI_INT, recv_n.data(), 1, MPI_INT, comm_.get());
+    for (int r = 0; r < ranks; ++r) recv_at[r + 1] = recv_at[r] + recv_n[r];
+    std::vector<std::byte> in(static_cast<std::size_t>(recv_at[ranks]));
+    MPI_Alltoallv(out.data(), send_n.data(), send_at.data(), MPI_BYTE, in.data(), recv_n.data(),
+                  recv_at.data(), MPI_BYTE, comm_.get());
+    stats_.bytes_sent += static_cast<double>(out.size());
+    const std::uint64_t next_id = p.next_id;
+    Set kept = sph::subset(p, keep);
+    const std::size_t n = kept.n_real, arrived = in.size() / bytes;
+    resize_present(kept, n + arrived);
+    unpack(kept, in, n);
+    kept.n_real = n + arrived;
+    kept.next_id = next_id;
+    p = std::move(kept);
+  }
+
+  static constexpr int kCountTag = 7101, kDataTag = 7102;
+  Comm comm_;
+  Point lo_, hi_;
+  double imbalance_, reach_ = 0, skin_ = 0;
+  std::unique_ptr<grid::Partition<D>> partition_;
+  std::vector<typename grid::Partition<D>::Neighbour> neighbours_;
+  std::vector<std::vector<Adjacent>> adjacent_;
+  std::vector<grid::Box<D>> mirror_boxes_;
+  std::uint64_t present_ = ~0ull;
+  Plan now_, previous_;
+  long steps_since_ = 0;
+  DomainStats stats_;
+};
+
+}  // namespace ignis::parallel

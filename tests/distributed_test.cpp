@@ -1,0 +1,261 @@
+// The distributed run (parallel/domain.hpp) under mpirun -np 1 and -np 2: the halo holds
+// every particle within the kernel's reach of a rank's own while particles cross rank
+// boundaries, the partition balances its weights, and a 2D and a 3D flyer run over the
+// ranks give the serial run's gauges, burn and conservation to round-off.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "parallel/domain.hpp"
+#include "src/deck/config.hpp"
+#include "src/deck/deck.hpp"
+#include "src/diagnostics/gauges.hpp"
+#include "src/driver/simulation.hpp"
+#include "src/scene/make_scene.hpp"
+
+namespace ignis {
+namespace {
+
+parallel::Comm world() { return parallel::Comm(MPI_COMM_WORLD); }
+
+// A lattice of n x n particles of spacing dx in [0, n dx)^2, with velocity `shear` (y, 0):
+// the rows slide past each other, so particles leave their ranks' leaves every few steps.
+sph::ParticleSet<2> sheared_lattice(int n, double dx, double shear) {
+  sph::ParticleSet<2> p;
+  p.resize(static_cast<std::size_t>(n * n));
+  p.n_real = p.size();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = static_cast<std::size_t>(i * n + j);
+      p.x[a] = {(i + 0.5) * dx, (j + 0.5) * dx};
+      p.v[a] = {shear * p.x[a][1], 0.0};
+      p.h[a] = 1.5 * dx;
+      p.m[a] = dx * dx;
+      p.rho[a] = 1.0;
+    }
+  return p;
+}
+
+struct Located {
+  std::uint64_t id;
+  double x, y;
+};
+
+// Every rank's real particles, on every rank.
+std::vector<Located> gather(const sph::ParticleSet<2>& p) {
+  std::vector<Located> mine;
+  for (std::size_t a = 0; a < p.n_real; ++a) mine.push_back({p.id[a], p.x[a][0], p.x[a][1]});
+  int n = static_cast<int>(mine.size() * sizeof(Located)), ranks = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  std::vector<int> counts(static_cast<std::size_t>(ranks)), at(static_cast<std::size_t>(ranks) + 1, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 0; r < ranks; ++r) at[r + 1] = at[r] + counts[r];
+  std::vector<Located> all(static_cast<std::size_t>(at[ranks]) / sizeof(Located));
+  MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, MPI_COMM_WORLD);
+  return all;
+}
+
+// The halo test: particles drift with the shear for 60 steps of 0.3 h at the fastest row;
+// after every migration and fill, each rank's real and halo particles are compared with the
+// brute-force set of every particle within reach of one of its own. Exact: a set test.
+TEST(Halo, HoldsEveryParticleWithinReachWhileParticlesCrossRanks) {
+  const int n = 40;
+  const double dx = 0.01, h = 1.5 * dx, reach = 2.0 * h;
+  const double shear = 1.0;  // the top row moves 0.4 mm/us
+  sph::ParticleSet<2> p = sheared_lattice(n, dx, shear);
+  const std::size_t total = p.size();
+  parallel::Domain<2> d(world(), {0.0, 0.0}, {n * dx, n * dx}, reach * 1.05, 0.1);
+  d.distribute(p);
+  const double dt = 0.3 * h / (shear * n * dx);
+  sph::Rates<2> r;
+  long migrations = 0;
+  for (int step = 0; step < 60; ++step) {
+    r.dv.assign(p.n_real, sph::Vec<2>::Zero());
+    r.dx = std::vector<sph::Vec<2>>(p.v.begin(), p.v.begin() + static_cast<long>(p.n_real));
+    if (d.must_migrate(p, r, dt, 1000)) {
+      d.migrate(p);
+      ++migrations;
+    }
+    p.drop_ghosts();
+    d.fill(p);
+    const auto all = gather(p);
+    ASSERT_EQ(all.size(), total);
+    std::set<std::uint64_t> ids;
+    for (const auto& q : all) ids.insert(q.id);
+    ASSERT_EQ(ids.size(), total) << "a particle is on two ranks, or lost";
+    std::set<std::uint64_t> here;
+    for (std::size_t a = 0; a < p.size(); ++a) here.insert(p.id[a]);
+    EXPECT_EQ(here.size(), p.size()) << "a halo copy of a particle this rank holds";
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      for (const auto& q : all) {
+        const double dist = std::hypot(q.x - p.x[a][0], q.y - p.x[a][1]);
+        if (dist < reach) ASSERT_TRUE(here.count(q.id)) << "step " << step << ": id " << q.id << " missing";
+      }
+    // The halo copies carry their owners' state.
+    std::map<std::uint64_t, std::pair<double, double>> at;
+    for (const auto& q : all) at[q.id] = {q.x, q.y};
+    for (std::size_t k = p.n_real; k < p.size(); ++k) {
+      EXPECT_EQ(at[p.id[k]].first, p.x[k][0]);
+      EXPECT_EQ(at[p.id[k]].second, p.x[k][1]);
+    }
+    for (std::size_t a = 0; a < p.n_real; ++a) p.x[a] += dt * p.v[a];
+  }
+  if (world().distributed()) EXPECT_GT(d.stats().migrations, 2) << "the shear should have moved particles across";
+  EXPECT_EQ(migrations, d.stats().migrations);
+}
+
+// The partition's balance: a lattice twice as dense in its left half (by weight: every
+// particle 1) is split so that no rank carries more than the mean plus one leaf's weight.
+TEST(Partition, BalancesTheParticlesPerLeaf) {
+  sph::ParticleSet<2> p = sheared_lattice(60, 0.01, 0.0);
+  const std::size_t n0 = p.size();
+  p.resize(n0 + n0 / 2);
+  p.n_real = p.size();
+  for (std::size_t a = n0; a < p.size(); ++a) {  // the extra half: into the left half
+    const std::size_t b = a - n0;
+    p.x[a] = {0.3 * (static_cast<double>(b % 60) + 0.25) / 60.0, 0.6 * (static_cast<double>(b / 60) + 0.25) / 30.0};
+    p.h[a] = 0.015;
+    p.m[a] = 1e-4;
+    p.rho[a] = 1;
+  }
+  parallel::Domain<2> d(world(), {0.0, 0.0}, {0.6, 0.6}, 0.0315, 0.1);
+  d.distribute(p);
+  const auto c = world();
+  const double mine = static_cast<double>(p.n_real), mean = c.sum(mine) / c.size();
+  // The heaviest leaf: at most (leaf / spacing)^2 particles of the denser half.
+  const double leaf = d.partition().leaf_size();
+  const double heaviest_leaf = std::pow(std::ceil(leaf / 0.005) + 1, 2);
+  EXPECT_EQ(static_cast<std::size_t>(c.sum(mine)), n0 + n0 / 2);
+  EXPECT_LE(c.max(mine) - mean, heaviest_leaf) << "leaf " << leaf;
+}
+
+// A flyer run over the ranks against the same run on one process (every rank runs it).
+template <int D>
+struct Outcome {
+  std::vector<std::vector<double>> P, F;
+  double max_F = 0, front = 0, energy = 0, momentum = 0;
+  bool detonated = false;
+  long steps = 0;
+};
+
+template <int D>
+Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose) {
+  const RunConfig cfg = make_config(deck, comm.distributed() || decompose);
+  ParallelSettings par = cfg.parallel;
+  par.decompose_one_rank = decompose;
+  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction, comm, par);
+  diagnostics::Gauges g(cfg.gauge_depths, cfg.gauge_interval, cfg.gauges_follow_material,
+                        sim.scene().gauge_material);
+  sim.start();
+  g.sample(sim.particles(), 0.0, comm);
+  while (sim.time() < cfg.t_end * (1 - 1e-12)) {
+    sim.step(cfg.t_end);
+    g.sample(sim.particles(), sim.time(), comm);
+  }
+  Outcome<D> o;
+  o.P = g.pressures();
+  o.F = g.burn_fractions();
+  o.steps = sim.steps();
+  if (sim.reaction()) {
+    o.max_F = sim.reaction()->max_F();
+    o.front = sim.reaction()->front().front();
+    o.detonated = sim.reaction()->detonated();
+  }
+  const auto& p = sim.particles();
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    o.energy += p.m[a] * (p.e[a] + 0.5 * p.v[a].squaredNorm());
+    o.momentum += p.m[a] * p.v[a][0];
+  }
+  o.energy = comm.sum(o.energy);
+  o.momentum = comm.sum(o.momentum);
+  return o;
+}
+
+// Round-off only: the ranks sum the same pair terms in other orders (about 1e-16 of a
+// term), which the run amplifies by the growth of perturbations in a shock over ~100 steps;
+// measured 2e-15 of the peak in 2D. 1e-9 of the peak leaves that room and still fails for
+// any missing neighbour (a halo particle short changes the peak by ~1e-3).
+template <int D>
+void expect_same(const Outcome<D>& a, const Outcome<D>& b) {
+  ASSERT_EQ(a.steps, b.steps);
+  ASSERT_EQ(a.P.size(), b.P.size());
+  double peak = 0;
+  for (const auto& col : a.P)
+    for (double x : col) peak = std::max(peak, std::isnan(x) ? 0.0 : x);
+  ASSERT_GT(peak, 1.0);
+  for (std::size_t g = 0; g < a.P.size(); ++g) {
+    ASSERT_EQ(a.P[g].size(), b.P[g].size());
+    for (std::size_t k = 0; k < a.P[g].size(); ++k) {
+      EXPECT_NEAR(a.P[g][k], b.P[g][k], 1e-9 * peak) << "gauge " << g << " sample " << k;
+      if (!a.F[g].empty()) EXPECT_NEAR(a.F[g][k], b.F[g][k], 1e-9) << "gauge " << g << " sample " << k;
+    }
+  }
+  EXPECT_NEAR(a.max_F, b.max_F, 1e-9);
+  EXPECT_EQ(a.front, b.front);  // a particle's initial depth: exact
+  EXPECT_EQ(a.detonated, b.detonated);
+  EXPECT_NEAR(a.energy, b.energy, 1e-12 * std::abs(a.energy));
+  EXPECT_NEAR(a.momentum, b.momentum, 1e-12 * std::abs(a.momentum));
+}
+
+const char* kFlyer2D = R"(
+threads = 1
+[scene]
+kind = "flyer_2d"
+[domain]
+symmetry = "half"
+[flyer]
+thickness_um = 75.0
+width_um = 300.0
+velocity_km_s = 3.0
+strength = "kapton_dupont"
+[pellet]
+length_mm = 0.5
+width_mm = 0.6
+[resolution]
+d_over_dx = 5
+mode = "standard"
+[reaction]
+enabled = true
+[time]
+end_us = 0.08
+[gauges]
+positions_mm = [0.02, 0.1, 0.2]
+[output]
+snapshots = false
+)";
+
+TEST(DistributedRun, TwoDimensionalFlyerGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_2d");
+  const auto serial = run<2>(deck, {}, false);
+  const auto spread = run<2>(deck, world(), true);
+  expect_same(serial, spread);
+}
+
+TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_3d",
+                                      {"scene.kind=flyer_3d", "domain.symmetry=quarter", "pellet.width_mm=0.3",
+                                       "pellet.length_mm=0.2", "flyer.width_um=150", "resolution.d_over_dx=3",
+                                       "time.end_us=0.03", "gauges.positions_mm=[0.02, 0.1]"});
+  const auto serial = run<3>(deck, {}, false);
+  const auto spread = run<3>(deck, world(), true);
+  expect_same(serial, spread);
+}
+
+}  // namespace
+}  // namespace ignis
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  // Registered first, so it runs last: after sc's and PETSc's finalisation (BUILD-NOTES).
+  std::atexit([] { MPI_Finalize(); });
+  ::testing::InitGoogleTest(&argc, argv);
+  const int failed = RUN_ALL_TESTS();
+  int any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return any;
+}
