@@ -53,6 +53,9 @@ struct Decomposition : sph::Halo<D> {
   virtual void migrate(sph::ParticleSet<D>& p) = 0;
   virtual void stepped() = 0;
   virtual const DomainStats& stats() const = 0;
+  // Every rank's real particles on the first rank, in rank order (a checkpoint); an empty
+  // set elsewhere. Collective.
+  virtual sph::ParticleSet<D> gather(sph::ParticleSet<D>& p) const = 0;
 };
 
 template <int D>
@@ -131,6 +134,28 @@ class Domain final : public Decomposition<D> {
     send_to_owners(p);
     steps_since_ = 0;
     ++stats_.migrations;
+  }
+
+  sph::ParticleSet<D> gather(Set& p) const override {
+    std::vector<std::uint32_t> all(p.n_real);
+    for (std::uint32_t a = 0; a < p.n_real; ++a) all[a] = a;
+    std::vector<std::byte> mine;
+    pack(p, all, mine);
+    const int ranks = comm_.size();
+    int n = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(ranks)), at(static_cast<std::size_t>(ranks) + 1, 0);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_.get());
+    for (int r = 0; r < ranks; ++r) at[r + 1] = at[r] + counts[r];
+    std::vector<std::byte> in(comm_.root() ? static_cast<std::size_t>(at[ranks]) : 0);
+    MPI_Gatherv(mine.data(), n, MPI_BYTE, in.data(), counts.data(), at.data(), MPI_BYTE, 0, comm_.get());
+    Set whole = sph::subset(p, {});
+    if (!comm_.root()) return whole;
+    const std::size_t count = in.size() / bytes_per_particle(p);
+    resize_present(whole, count);
+    unpack(whole, in, 0);
+    whole.n_real = count;
+    whole.next_id = p.next_id;
+    return whole;
   }
 
   // --- the halo (particles/halo.hpp) ---

@@ -6,6 +6,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <cmath>
 #include <map>
@@ -16,6 +17,7 @@
 #include "src/deck/deck.hpp"
 #include "src/diagnostics/gauges.hpp"
 #include "src/driver/simulation.hpp"
+#include "src/io/archive.hpp"
 #include "src/scene/make_scene.hpp"
 
 namespace ignis {
@@ -244,6 +246,73 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
   const auto serial = run<3>(deck, {}, false);
   const auto spread = run<3>(deck, world(), true);
   expect_same(serial, spread);
+}
+
+// Every rank's real particles by id: position, velocity and energy.
+template <int D>
+std::map<std::uint64_t, std::array<double, 2 * D + 1>> state_by_id(const Simulation<D>& sim) {
+  const auto& p = sim.particles();
+  std::vector<double> mine;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    mine.push_back(static_cast<double>(p.id[a]));
+    for (int k = 0; k < D; ++k) mine.push_back(p.x[a][k]);
+    for (int k = 0; k < D; ++k) mine.push_back(p.v[a][k]);
+    mine.push_back(p.e[a]);
+  }
+  const auto& c = sim.comm();
+  std::vector<double> all = mine;
+  if (c.distributed()) {
+    int n = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(c.size())), at(static_cast<std::size_t>(c.size()) + 1, 0);
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, c.get());
+    for (int r = 0; r < c.size(); ++r) at[r + 1] = at[r] + counts[r];
+    all.resize(static_cast<std::size_t>(at[c.size()]));
+    MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, c.get());
+  }
+  std::map<std::uint64_t, std::array<double, 2 * D + 1>> out;
+  for (std::size_t i = 0; i < all.size(); i += 2 * D + 2) {
+    std::array<double, 2 * D + 1> s{};
+    for (int k = 0; k < 2 * D + 1; ++k) s[k] = all[i + 1 + k];
+    out[static_cast<std::uint64_t>(all[i])] = s;
+  }
+  return out;
+}
+
+// A checkpoint of a run over the ranks, taken halfway, continued on as many ranks and on
+// one: both end where the uninterrupted run ends, to round-off (the continued run evaluates
+// at the recorded state in another order). 1e-9 of the flyer's speed and of the state's
+// scale; a lost or stale field (a rate, a burn fraction) moves them by 1e-4 or more.
+TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_restart", {"time.end_us=0.04"});
+  const RunConfig cfg = make_config(deck, true);
+  // On one process the continued run is serial (no decomposition at all).
+  auto make = [&](parallel::Comm c) {
+    ParallelSettings par = cfg.parallel;
+    par.decompose_one_rank = c.get() == MPI_COMM_WORLD;
+    return Simulation<2>(make_scene<2>(cfg), cfg.sph, step_settings(cfg), cfg.reaction, c, par);
+  };
+  Simulation<2> a = make(world());
+  a.run_until(0.5 * cfg.t_end);
+  a.gather_for_checkpoint();
+  io::Archive saved = io::Archive::saving();
+  if (world().root()) a.archive(saved);
+  const std::string bytes = world().broadcast(saved.bytes(), 0);
+  a.run_until(cfg.t_end);
+  const auto expected = state_by_id(a);
+  for (parallel::Comm c : {world(), parallel::Comm{}}) {
+    Simulation<2> b = make(c);
+    io::Archive load = io::Archive::loading(bytes);
+    b.archive(load);
+    EXPECT_EQ(b.time(), 0.5 * cfg.t_end);
+    b.run_until(cfg.t_end);
+    EXPECT_EQ(b.steps(), a.steps());
+    const auto got = state_by_id(b);
+    ASSERT_EQ(got.size(), expected.size());
+    for (const auto& [id, s] : expected) {
+      const auto& t = got.at(id);
+      for (int k = 0; k < 5; ++k) EXPECT_NEAR(s[k], t[k], 1e-9 * (k < 2 ? 1.0 : 3.0)) << "id " << id << " entry " << k;
+    }
+  }
 }
 
 }  // namespace

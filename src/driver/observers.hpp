@@ -71,7 +71,7 @@ struct GaugeObserver : Observer<D> {
     std::vector<std::uint64_t> sizes;
     for (const auto& f : files_) sizes.push_back(f.size());
     a & sizes;
-    if (!a.is_loading()) return;
+    if (!a.is_loading() || targets_.empty()) return;  // a distributed run's other ranks write none
     if (sizes.size() != targets_.size()) throw std::runtime_error("checkpoint: the gauge files differ");
     files_.clear();
     for (std::size_t k = 0; k < targets_.size(); ++k)

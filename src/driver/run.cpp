@@ -96,7 +96,6 @@ void check_distributable(const RunConfig& cfg, const RunOptions& opt) {
   if (cfg.resolution != RunConfig::Resolution::standard)
     refuse("has no regularised or adaptive resolution yet (resolution.mode must be \"standard\")");
   if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
-  if (opt.restart) refuse("writes no checkpoint yet, so it cannot --restart");
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
            "study's cases with ignis sweep --jobs or --launcher)");
@@ -242,11 +241,18 @@ struct CheckpointObserver : Observer<D> {
   CheckpointObserver(RunState<D>& st, std::string file, std::string echo, double interval)
       : state(st), path(std::move(file)), deck_echo(std::move(echo)), interval_s(interval) {}
 
-  void stepped(const Simulation<D>&) override {
-    if (interval_s > 0 && state.wall() - last_s >= interval_s) save();
+  // In a distributed run the first rank's clock decides, every rank gathers its particles
+  // to it, and it writes the file (its failure is every rank's).
+  void stepped(const Simulation<D>& s) override {
+    const bool due = interval_s > 0 && state.wall() - last_s >= interval_s;
+    if (s.comm().distributed() ? s.comm().any(s.comm().root() && due) : due) save();
   }
   void save() {
-    write_checkpoint(path, D, deck_echo, [this](io::Archive& a) { state.archive(a); });
+    const auto& comm = state.sim.comm();
+    state.sim.gather_for_checkpoint();
+    on_first_rank(comm, [this] {
+      write_checkpoint(path, D, deck_echo, [this](io::Archive& a) { state.archive(a); });
+    });
     last_s = state.wall();
   }
 };
@@ -355,8 +361,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                         cfg.scene.dx * 1e3, cfg.scene.dx * cfg.scene.h_over_dx * 1e3));
     for (const auto& fact : sim.scene().facts) dir.log(fact);
     if (comm.distributed())
-      dir.log(fmt::format("distributed over {} ranks ({} particles on the first); no checkpoint is "
-                          "written (output.checkpoint_interval_s is not used)", comm.size(), p.n_real));
+      dir.log(fmt::format("distributed over {} ranks ({} particles on the first)", comm.size(), p.n_real));
     if (sim.reaction())
       dir.log(fmt::format("reaction: Ignition & Growth, F0max = {:g}, N_sub,max = {}{}",
                           sim.reaction()->F0max(), cfg.reaction.substeps_max,
@@ -372,7 +377,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                      wall, [&dir](const std::string& l) { dir.log(l); });
     sim.add_observer(&*progress);
   }
-  if (!comm.distributed()) sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
+  sim.add_observer(&checkpoint);  // last: it saves what the others made of the step
 
   RunOutcome outcome;
   auto fail = [&outcome](std::string why) {
@@ -405,7 +410,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
                                 "checkpoint (ignis run DECK --restart {}) and summary.json follow",
                                 signal_name(stop_signal()), sim.steps(), sim.time(), out_dir));
     try {
-      if (!comm.distributed()) checkpoint.save();  // before the last snapshot, which is not on the series' schedule
+      checkpoint.save();  // before the last snapshot, which is not on the series' schedule
     } catch (const std::exception& e) {
       dir.log_quietly(std::string("cannot write the checkpoint: ") + e.what());
     }

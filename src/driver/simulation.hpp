@@ -192,15 +192,47 @@ class Simulation {
   // The run's state (a checkpoint): the particles, what the last step hands the next, the
   // clock and the burn's history. Loaded into a simulation built from the same deck, it
   // continues the run bit for bit. The materials, boundaries and settings are the deck's.
+  // A distributed run's checkpoint holds every rank's particles (gather_for_checkpoint, on
+  // the first rank) and no workspace: it loads on any number of ranks, which split the set
+  // and evaluate the rates anew at its recorded state (reorder_and_evaluate), so the
+  // continued run is the uninterrupted one to round-off. A serial checkpoint loads so on
+  // several ranks too.
   void archive(io::Archive& a) {
-    a & scene_.particles & work_ & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_max_ & steps_;
+    bool whole = a.is_loading() ? false : domain_ != nullptr;
+    a & whole;
+    sph::ParticleSet<D> loaded;
+    sph::StepWorkspace<D> workspace;
+    if (!a.is_loading() && whole) a & gathered_ & workspace;
+    else if (!a.is_loading()) a & scene_.particles & work_;
+    else a & loaded & workspace;
+    gathered_ = {};
+    a & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_max_ & steps_;
     bool burning = reaction_.has_value();
     a & burning;
     if (burning != reaction_.has_value())
       throw std::runtime_error("checkpoint: the reaction differs from the deck's");
     if (reaction_) a & *reaction_;
     for (auto& s : stages_) s->archive(a);
-    if (a.is_loading()) started_ = true;
+    if (!a.is_loading()) return;
+    started_ = true;
+    scene_.particles = std::move(loaded);
+    const bool split = comm_.distributed() || par_.decompose_one_rank;
+    if (!whole && !split) {
+      work_ = std::move(workspace);
+      n_total_ = scene_.particles.n_real;
+      return;
+    }
+    domain_.reset();
+    work_ = sph::StepWorkspace<D>{};
+    if (split) distribute();
+    n_total_ = count_all();
+    sph::reorder_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive(),
+                              [](sph::ParticleSet<D>&) {});
+    settle_failures();
+  }
+  // Before a distributed run's checkpoint: every rank's particles to the first. Collective.
+  void gather_for_checkpoint() {
+    if (domain_) gathered_ = domain_->gather(scene_.particles);
   }
 
   // Every observer finishes, also when one fails (a full disk): the first failure is
@@ -341,6 +373,7 @@ class Simulation {
   ParallelSettings par_;
   std::unique_ptr<parallel::Decomposition<D>> domain_;
   std::exception_ptr failure_;
+  sph::ParticleSet<D> gathered_;  // a distributed checkpoint's particles (first rank)
   sph::StepWorkspace<D> work_;
   std::optional<Reaction> reaction_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;
