@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "parallel/session.hpp"
 #include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
 #include "src/deck/schema.hpp"
@@ -166,6 +167,12 @@ int main(int argc, char** argv) {
   sweep->add_flag("--overwrite", sweep_overwrite,
                   "the directory holds another sweep: remove its cases and run this one (without "
                   "it such a directory is refused; the same sweep resumes)");
+  std::string launcher;
+  auto* launcher_opt = sweep->add_option(
+      "--launcher", launcher,
+      "\"PROGRAM ARGS...\": start every case as PROGRAM ARGS... ignis run ... (split on "
+      "whitespace), e.g. \"srun -n 64 --exclusive\" for one job step per case; the case's exit "
+      "code is the launcher's");
 
   auto* keys = app.add_subcommand("keys", "print the deck reference (every key) as a Markdown table");
 
@@ -202,6 +209,7 @@ int main(int argc, char** argv) {
                                                   : out_dir;
       ignis::install_stop_handlers();
       const auto outcome = ignis::run_simulation(deck, dir, stderr, run_options);
+      if (!ignis::parallel::launched_world().root()) return outcome.exit_code;
       fmt::print("{}: {} steps in {:.2f} s, exit: {}\n{}", dir, outcome.steps, outcome.wall_s,
                  outcome.exit, outcome.report);
       return outcome.exit_code;
@@ -217,7 +225,8 @@ int main(int argc, char** argv) {
       ignis::SweepOptions opt{deck_path, sets,
                               out_dir.empty() ? "runs/sweep-" + std::filesystem::path(deck_path).stem().string()
                                               : out_dir,
-                              jobs, check_points, sweep_overwrite};
+                              jobs, check_points, sweep_overwrite, {}};
+      if (launcher_opt->count() > 0) opt.launcher = ignis::parse_launcher(launcher);
       if (!vary.empty()) {
         const auto [key, r] = parse_range("--vary", vary, 3);
         return ignis::sweep_vary(opt, key, r[0], r[1], r[2]);
@@ -231,6 +240,7 @@ int main(int argc, char** argv) {
     }
     if (*compare) return compare_command(dirs, P_trig, t_end, ref_filter_ns, json_path);
   } catch (const ignis::deck::DeckError& e) {
+    if (!ignis::parallel::launched_world().root()) return 64;  // every rank fails alike: one says why
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 64;
   } catch (const ignis::io::DirectoryRefusal& e) {

@@ -1,6 +1,7 @@
 // `ignis sweep`: case names that cannot collide, ranges and tolerances refused before any
 // case runs, resuming into the sweep's own directory, another sweep's directory refused,
-// and SIGTERM / SIGKILL of the sweep ending its cases. The sweeps run the ignis binary on
+// SIGTERM / SIGKILL of the sweep ending its cases, and --launcher (a script standing in for
+// srun starts every case; bad launchers refused). The sweeps run the ignis binary on
 // tiny decks (a fraction of a second each).
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include <functional>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -387,4 +389,174 @@ TEST(Sweep, SigtermOfACriticalSearchKeepsItsBracket) {
   EXPECT_LT(j.at("lo").number(), j.at("hi").number());
   EXPECT_GE(data_rows(dir + "/sweep.csv"), 2u);
   EXPECT_EQ(static_cast<double>(data_rows(dir + "/sweep.csv")), j.at("runs").number());
+}
+
+// --launcher: every case's child is the launcher's command line followed by `ignis run ...`.
+TEST(Sweep, CaseArgvStartsWithTheLauncher) {
+  SweepOptions opt;
+  opt.deck = "d.toml";
+  opt.sets = {"a=1"};
+  const auto plain = case_argv(opt, "k", 1.5, "out/case", false);
+  opt.launcher = {"srun", "-n", "64", "--exclusive"};
+  const auto launched = case_argv(opt, "k", 1.5, "out/case", false, "/opt/ignis/bin/ignis");
+  ASSERT_EQ(launched.size(), plain.size() + 4);
+  EXPECT_EQ(std::vector<std::string>(launched.begin(), launched.begin() + 5),
+            (std::vector<std::string>{"srun", "-n", "64", "--exclusive", "/opt/ignis/bin/ignis"}));
+  EXPECT_EQ(std::vector<std::string>(launched.begin() + 5, launched.end()),
+            std::vector<std::string>(plain.begin() + 1, plain.end()));
+}
+
+TEST(Sweep, LauncherIsSplitOnWhitespaceAndResolvedOnPath) {
+  EXPECT_EQ(parse_launcher("  mpirun\t-np 2\n --oversubscribe "),
+            (std::vector<std::string>{"mpirun", "-np", "2", "--oversubscribe"}));
+  for (const std::string bad : {"", " ", " \t\n "}) {
+    const std::string e = usage_error([&] { parse_launcher(bad); });
+    EXPECT_NE(e.find("--launcher"), std::string::npos) << e;
+    EXPECT_NE(e.find("expected a program"), std::string::npos) << e;
+  }
+  EXPECT_EQ(resolve_launcher({}), "");
+  EXPECT_EQ(resolve_launcher({"/bin/sh", "-c"}), "/bin/sh");
+  const std::string sh = resolve_launcher({"sh"});
+  EXPECT_TRUE(sh.size() > 3 && sh.compare(sh.size() - 3, 3, "/sh") == 0) << sh;
+  const std::string missing = usage_error([] { resolve_launcher({"ignis-no-such-launcher", "-n", "2"}); });
+  EXPECT_NE(missing.find("--launcher 'ignis-no-such-launcher -n 2'"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("not found on PATH"), std::string::npos) << missing;
+  EXPECT_NE(usage_error([] { resolve_launcher({"/"}); }).find("not an executable file"),
+            std::string::npos);
+}
+
+namespace {
+
+const std::string kReactive = std::string(IGNIS_SOURCE_DIR) + "/examples/1d/flyer_reactive.toml";
+const std::vector<std::string> kReactiveSets = {"resolution.d_over_dx=10", "output.snapshots=false"};
+
+// A small --critical search: lo and hi, one round of two points, two checks (six cheap 1D runs).
+std::vector<std::string> small_critical(const std::string& dir) {
+  std::vector<std::string> args = {"sweep", kReactive, "--critical", "flyer.velocity_km_s=1.5:2.6",
+                                   "--tol", "0.4", "--jobs", "2", "--check", "2", "--out", dir};
+  for (const auto& s : kReactiveSets) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
+// A launcher standing in for srun: it appends its arguments to `record` (each in brackets, a
+// case's in one line written at once), drops its own "-n N" and execs the rest.
+std::string write_launcher(const std::string& dir, const std::string& record) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/launch.sh";
+  std::ofstream(path) << "#!/bin/sh\n"
+                      << "line=\n"
+                      << "for a in \"$@\"; do line=\"$line[$a]\"; done\n"
+                      << "printf '%s\\n' \"$line\" >> '" << record << "'\n"
+                      << "[ \"$1\" = -n ] && shift 2\n"
+                      << "exec \"$@\"\n";
+  fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  return path;
+}
+
+std::string bracketed(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const auto& a : argv) line += "[" + a + "]";
+  return line;
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// sweep.csv without its wall_s column, the one figure two runs of a case do not share.
+std::string csv_without_wall(const std::string& path) {
+  std::string out;
+  for (const auto& line : lines_of(path)) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    if (cells.size() > 5) cells.erase(cells.begin() + 5);
+    for (const auto& c : cells) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Sweep, LauncherStartsEveryCaseAndChangesNoResult) {
+  const std::string plain = test::fresh_dir("sweep_plain");
+  const std::string launched = test::fresh_dir("sweep_launched");
+  const std::string tool = test::fresh_dir("sweep_launcher_tool");
+  const std::string record = tool + "/argv.txt";
+  const std::string script = write_launcher(tool, record);
+
+  const auto a = run_ignis(small_critical(plain), plain + ".log");
+  ASSERT_EQ(a.code, 0) << a.output;
+  const auto b = run_ignis(cat(small_critical(launched), {"--launcher", " " + script + "\t-n  2 "}),
+                           launched + ".log");
+  ASSERT_EQ(b.code, 0) << b.output;
+
+  // The same search: the same bracket, runs and checks, and the same figures for every run.
+  EXPECT_EQ(test::read_file(launched + "/critical.json"), test::read_file(plain + "/critical.json"));
+  EXPECT_EQ(csv_without_wall(launched + "/sweep.csv"), csv_without_wall(plain + "/sweep.csv"));
+  const std::size_t runs = data_rows(launched + "/sweep.csv");
+  EXPECT_GE(runs, 6u);
+
+  // Every case was started by the launcher, once, with the launcher's words, then this ignis
+  // binary by its path and the case's `run` arguments.
+  SweepOptions opt;
+  opt.deck = kReactive;
+  opt.sets = kReactiveSets;
+  opt.launcher = {script, "-n", "2"};
+  std::multiset<std::string> expected;
+  for (const auto& name : case_dirs(launched)) {
+    const double v = std::stod(name.substr(name.find('=') + 1));
+    auto argv = case_argv(opt, "flyer.velocity_km_s", v, launched + "/" + name, false,
+                          fs::canonical(IGNIS_BINARY).string());
+    argv.erase(argv.begin());  // the script's $@ lacks its own name
+    expected.insert(bracketed(argv));
+  }
+  const auto recorded = lines_of(record);
+  EXPECT_EQ(expected.size(), runs);
+  EXPECT_EQ(std::multiset<std::string>(recorded.begin(), recorded.end()), expected);
+
+  // sweep.json records the launcher, which is not the sweep's identity: the search resumed
+  // in the plain sweep's directory through the launcher is the same sweep, every case
+  // resumed (the launcher starts none), and the record is this run's launcher.
+  EXPECT_NE(test::read_file(launched + "/sweep.json").find("\"" + script + "\""), std::string::npos)
+      << test::read_file(launched + "/sweep.json");
+  EXPECT_EQ(test::read_file(plain + "/sweep.json").find(script), std::string::npos);
+  const std::string critical = test::read_file(plain + "/critical.json");
+  const auto c = run_ignis(cat(small_critical(plain), {"--launcher", script + " -n 2"}), plain + ".log");
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_EQ(lines_of(record).size(), runs) << c.output;
+  EXPECT_EQ(test::read_file(plain + "/critical.json"), critical);
+  EXPECT_NE(test::read_file(plain + "/sweep.json").find("\"" + script + "\""), std::string::npos);
+}
+
+TEST(Sweep, BadLauncherExits64BeforeAnyCase) {
+  const std::string dir = test::fresh_dir("sweep_bad_launcher");
+  const std::string tool = test::fresh_dir("sweep_bad_launcher_tool");
+  fs::create_directories(tool);
+  const std::string not_executable = tool + "/launch.sh";
+  std::ofstream(not_executable) << "#!/bin/sh\nexec \"$@\"\n";
+  fs::permissions(not_executable, fs::perms::owner_read | fs::perms::owner_write);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "expected a program"},
+      {" \t ", "expected a program"},
+      {"ignis-no-such-launcher -n 2", "not found on PATH"},
+      {not_executable + " -n 2", "not an executable file"},
+      {tool, "not an executable file"},  // a directory
+  };
+  for (const auto& [launcher, why] : cases) {
+    for (const auto& mode : {std::vector<std::string>{"--vary", "flyer.velocity_km_s=2:2.5:0.5"},
+                             std::vector<std::string>{"--critical", "flyer.velocity_km_s=1.5:2.6"}}) {
+      const auto r = run_ignis(cat(cat({"sweep", kDeck, "--out", dir, "--launcher", launcher}, mode), kTiny),
+                               dir + ".log");
+      EXPECT_EQ(r.code, 64) << "'" << launcher << "': " << r.output;
+      EXPECT_NE(r.output.find("--launcher"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("expected"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find(why), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(dir)) << "'" << launcher << "': " << r.output;
+    }
+  }
 }

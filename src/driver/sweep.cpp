@@ -6,15 +6,18 @@
 #include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cfloat>
+#include <climits>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -122,9 +125,36 @@ std::string self_executable() {
   return "/proc/self/exe";
 }
 
-// fork + exec of one case, its stdout and stderr into `log`. The child gets SIGTERM when
-// the sweep dies (PR_SET_PDEATHSIG), so that killing the sweep, even with SIGKILL, ends
-// its cases too. Only async-signal-safe calls between fork and exec.
+// The running binary's path, for a launcher to start: a launcher execs it in another process
+// (on a cluster, on another node), where /proc/self/exe would name that process's own
+// program. Unlike /proc/self/exe it names a file, not this process's image: a rebuild during
+// the sweep is what its later cases run. On a cluster the path must be on a file system the
+// compute nodes share, as srun needs anyway.
+std::string self_path() {
+  static const std::string path = [] {
+    char buf[PATH_MAX];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0)
+      throw std::runtime_error(fmt::format("sweep: cannot read /proc/self/exe: {}", std::strerror(errno)));
+    std::string p(buf, static_cast<std::size_t>(n));
+    const std::string deleted = " (deleted)";
+    if (p.size() > deleted.size() && p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0)
+      p.resize(p.size() - deleted.size());
+    return p;
+  }();
+  return path;
+}
+
+bool is_executable_file(const std::string& path) {
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && access(path.c_str(), X_OK) == 0;
+}
+
+// fork + exec of one case, its stdout and stderr into `log`: `exe` (a path, not searched on
+// PATH) with `args` as its argv. The child gets SIGTERM when the sweep dies
+// (PR_SET_PDEATHSIG), so that killing the sweep, even with SIGKILL, ends its cases too (with
+// a launcher, the launcher gets it and ends its ranks). Only async-signal-safe calls between
+// fork and exec.
 pid_t spawn_case(const std::string& exe, std::vector<std::string> args, const std::string& log) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -265,7 +295,10 @@ void validate_deck(const SweepOptions& opt, const std::string& key, double first
   }
   const double at_once = static_cast<double>(std::min<std::size_t>(cases, static_cast<std::size_t>(opt.jobs)));
   const double memory = available_memory_bytes();
-  if (memory > 0 && at_once * largest.memory_bytes > memory)
+  // With a launcher the cases run where it places them (other nodes, for srun), so this
+  // machine's memory says nothing about theirs; each case's `ignis run` still refuses, exit 3,
+  // what its own machine cannot hold.
+  if (opt.launcher.empty() && memory > 0 && at_once * largest.memory_bytes > memory)
     throw ResourceRefusal(fmt::format(
         "sweep: {:.0f} cases at once need about {} of memory ({} each) and the machine has {} "
         "available: lower --jobs, or the cases' resolution",
@@ -280,7 +313,8 @@ void validate_deck(const SweepOptions& opt, const std::string& key, double first
         cases, bytes_text(output), opt.out, bytes_text(disk)));
 }
 
-// What identifies a sweep in its directory's sweep.json.
+// What identifies a sweep in its directory's sweep.json (claim_directory adds the launcher,
+// which is recorded there but is not part of the identity).
 io::Json sweep_identity(const SweepOptions& opt, const std::string& mode, const std::string& key,
                         const std::vector<double>& range) {
   io::Json j(io::Json::Object{});
@@ -332,6 +366,17 @@ bool holds_files(const std::string& dir) {
   return false;
 }
 
+// A sweep.json's text as compared with another's: with its launcher blanked (a copy, at the
+// position of the key or appended, as in a sweep.json from before the launcher was recorded).
+// The launcher is not part of a sweep's identity: it decides where and on how many ranks the
+// cases run, not their physics (a case's deck, and so its result, is the same), so a sweep
+// resumed with another launcher, or none, is the same sweep and keeps its finished cases.
+std::string without_launcher(const io::Json& sweep_json) {
+  io::Json copy = io::Json::parse(sweep_json.dump(), "sweep.json");  // Json copies share state
+  copy.set("launcher", nullptr);
+  return copy.dump();
+}
+
 // Whether the existing directory opt.out must be cleared for this sweep; throws UsageError
 // when it holds another sweep or other files and --overwrite was not given.
 bool must_clear(const SweepOptions& opt, const io::Json& identity) {
@@ -350,12 +395,12 @@ bool must_clear(const SweepOptions& opt, const io::Json& identity) {
   std::string old_dump = "(unreadable)", old_line = "unreadable";
   try {
     const io::Json j = io::Json::parse(*old, path);
-    old_dump = j.dump();
     old_line = j.dump(0);
     std::replace(old_line.begin(), old_line.end(), '\n', ' ');
+    old_dump = without_launcher(j);
   } catch (const std::exception&) {
   }
-  if (old_dump != identity.dump() && !opt.overwrite)
+  if (old_dump != without_launcher(identity) && !opt.overwrite)
     throw UsageError(fmt::format(
         "sweep: {} holds a different sweep (its sweep.json: {}); give --overwrite to remove "
         "its cases and run this one there, or choose another --out",
@@ -387,7 +432,13 @@ std::unique_ptr<DirectoryLock> claim_directory(const SweepOptions& opt, const io
   if (clear)
     for (const auto& e : fs::directory_iterator(opt.out))
       if (is_sweep_entry(e.path())) fs::remove_all(e.path());
-  io::write_file_atomically(opt.out + "/sweep.json", identity.dump());
+  // The launcher this run of the sweep uses, recorded (a record, not the identity: see
+  // without_launcher); [] without one.
+  io::Json written = io::Json::parse(identity.dump(), "sweep.json");
+  io::Json::Array launcher;
+  for (const auto& w : opt.launcher) launcher.emplace_back(w);
+  written.set("launcher", io::Json(std::move(launcher)));
+  io::write_file_atomically(opt.out + "/sweep.json", written.dump());
   return lock;
 }
 
@@ -455,9 +506,56 @@ std::string case_dir_name(std::size_t index, const std::string& key, double valu
   return fmt::format("case-{:04d}_{}={}", index, key, value);
 }
 
+namespace {
+const char* const kLauncherExample = "e.g. --launcher \"srun -n 64 --exclusive\"";
+}
+
+std::vector<std::string> parse_launcher(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);  // >> splits on any whitespace
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty())
+    throw UsageError(fmt::format("--launcher '{}': expected a program and its arguments, {}",
+                                 text, kLauncherExample));
+  return words;
+}
+
+std::string resolve_launcher(const std::vector<std::string>& launcher) {
+  if (launcher.empty()) return "";
+  std::string line;
+  for (const auto& w : launcher) line += (line.empty() ? "" : " ") + w;
+  const std::string& program = launcher.front();
+  if (program.empty() || program.find_first_not_of(" \t\n\v\f\r") == std::string::npos)
+    throw UsageError(fmt::format("--launcher '{}': expected a program and its arguments, {}", line,
+                                 kLauncherExample));
+  if (program.find('/') != std::string::npos) {
+    if (!is_executable_file(program))
+      throw UsageError(fmt::format("--launcher '{}': {} is not an executable file (expected the "
+                                   "path of an executable program, or a program on PATH)",
+                                   line, program));
+    return program;
+  }
+  const char* env = std::getenv("PATH");
+  const std::string path = env ? env : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t colon = path.find(':', start);
+    const std::string dir = path.substr(start, colon == std::string::npos ? colon : colon - start);
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + program;  // "": the cwd
+    if (is_executable_file(candidate)) return candidate;
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  throw UsageError(fmt::format("--launcher '{}': {} is not found on PATH (expected an executable "
+                               "program such as srun or mpirun, or its path)",
+                               line, program));
+}
+
 std::vector<std::string> case_argv(const SweepOptions& opt, const std::string& key, double value,
-                                   const std::string& dir, bool dir_exists) {
-  std::vector<std::string> args = {"ignis", "run", opt.deck, "--out", dir};
+                                   const std::string& dir, bool dir_exists,
+                                   const std::string& ignis_exe) {
+  std::vector<std::string> args = opt.launcher;
+  args.insert(args.end(), {ignis_exe, "run", opt.deck, "--out", dir});
   for (const auto& s : opt.sets) args.insert(args.end(), {"--set", s});
   args.insert(args.end(), {"--set", key_setting(key, value)});
   if (dir_exists) args.push_back("--overwrite");
@@ -466,7 +564,10 @@ std::vector<std::string> case_argv(const SweepOptions& opt, const std::string& k
 
 std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& key,
                                   const std::vector<double>& values, std::size_t first_index) {
-  const std::string exe = self_executable();
+  // Without a launcher the case is this binary itself (argv[0] "ignis"); with one, the
+  // launcher's program (resolved as checked before the sweep began) starts this binary by path.
+  const std::string exe = opt.launcher.empty() ? self_executable() : resolve_launcher(opt.launcher);
+  const std::string ignis_exe = opt.launcher.empty() ? std::string("ignis") : self_path();
   fs::create_directories(opt.out + "/logs");
   std::vector<CaseResult> results(values.size());
   std::vector<std::string> echoes(values.size()), dirs(values.size());
@@ -514,7 +615,7 @@ std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& ke
       fs::remove(dirs[k] + "/summary.json", ec);
       const std::string log =
           opt.out + "/logs/" + case_dir_name(first_index + k, key, values[k]) + ".txt";
-      running[spawn_case(exe, case_argv(opt, key, values[k], dirs[k], exists), log)] = k;
+      running[spawn_case(exe, case_argv(opt, key, values[k], dirs[k], exists, ignis_exe), log)] = k;
     }
     if (running.empty()) continue;
     if (!poll_children(reap)) throw std::runtime_error(fmt::format("sweep: waitpid: {}", std::strerror(errno)));
@@ -542,6 +643,7 @@ std::vector<CaseResult> run_cases(const SweepOptions& opt, const std::string& ke
 
 int sweep_vary(const SweepOptions& opt, const std::string& key, double a, double b, double step) {
   const auto values = vary_values(key, a, b, step);
+  resolve_launcher(opt.launcher);
   validate_deck(opt, key, values.front(), values.back(), values.size());
   const auto lock = claim_directory(opt, sweep_identity(opt, "vary", key, {a, b, step}));
   StopSignals signals;
@@ -567,6 +669,7 @@ int sweep_vary(const SweepOptions& opt, const std::string& key, double a, double
 int sweep_critical(const SweepOptions& opt, const std::string& key, double lo, double hi,
                    double tol, Criterion criterion) {
   check_critical_range(key, lo, hi, tol);
+  resolve_launcher(opt.launcher);
   // Bisection rounds of `jobs` points until the bracket is below tol, and the two ends and
   // the check runs.
   const double bisections = std::ceil(std::log((hi - lo) / tol) / std::log(opt.jobs + 1.0));
