@@ -90,3 +90,9 @@ ignis_mpi_test(adaptive_test ignis_grid ignis_particles)
 ignis_test(transfer_test ignis_particles)
 add_test(NAME artefacts_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_artefacts.py)
 ignis_ranks_test(distributed_test ignis_core)
+if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
+  add_test(NAME critical_over_ranks
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/critical_over_ranks.sh $<TARGET_FILE:ignis>
+                   ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml)
+  set_tests_properties(critical_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
+endif()

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Issue 14, item 6: strong scaling on 1 and 2 ranks against the OpenMP build, in one run.
+
+The same 2D (or 3D) flyer deck runs REPEAT times each as
+  serial, 1 thread | serial, 2 OpenMP threads | mpirun -np 2, 1 thread per rank
+on this machine (2 cores); the table gives the median wall time of each, the speed-ups over
+the serial run, and for the distributed run the communication per step against the halo:
+the bytes the ranks sent per step (summary.json parallel.bytes_sent_per_step) beside what
+the halo's size predicts (fills per step x halo particles x bytes per particle, plus the
+per-step refreshes of single arrays). Run it on an idle machine.
+
+  /usr/bin/python3 bench/mpi_scaling.py [--dim 2] [--res 15] [--repeat 3]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+IGNIS = os.path.join(ROOT, "build", "ignis")
+MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
+
+
+def deck_sets(dim, res, t_end):
+    sets = [f"resolution.d_over_dx={res}", "resolution.mode=standard", f"time.end_us={t_end}",
+            "output.snapshots=false", "output.checkpoint_interval_s=0"]
+    if dim == 3:
+        sets += ["scene.kind=flyer_3d", "domain.symmetry=quarter", "pellet.width_mm=0.6",
+                 "pellet.length_mm=0.4", "gauges.positions_mm=[0.02,0.1,0.2,0.3]"]
+    return sets
+
+
+def run(prefix, threads, sets, out):
+    cmd = prefix + [IGNIS, "run", os.path.join(ROOT, "examples/2d/flyer_width.toml"), "--out", out,
+                    "--overwrite", "--set", f"threads={threads}"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dim", type=int, default=2)
+    ap.add_argument("--res", type=float, default=15)
+    ap.add_argument("--t-end", type=float, default=0.1)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    sets = deck_sets(a.dim, a.res, a.t_end)
+    out = os.path.join(ROOT, "bench", "out", "mpi")
+    os.makedirs(out, exist_ok=True)
+    variants = [("serial, 1 thread", [], 1), ("serial, 2 threads (OpenMP)", [], 2),
+                ("2 ranks x 1 thread (MPI)", MPIRUN + ["-np", "2"], 1)]
+    walls = {name: [] for name, _, _ in variants}
+    last = {}
+    for _ in range(a.repeat):  # interleaved, so that the machine's drift hits all alike
+        for name, prefix, threads in variants:
+            s = run(prefix, threads, sets, os.path.join(out, name.split(",")[0].split()[0] + str(threads)))
+            walls[name].append(s["run"]["wall_s"] if "run" in s else s["wall_s"])
+            last[name] = s
+    base = statistics.median(walls[variants[0][0]])
+    first = last[variants[0][0]]
+    print(f"{a.dim}D flyer_width, d/dx = {a.res:g}, t_end = {a.t_end} us, "
+          f"{first['particles']['initial'] if 'particles' in first else '?'} particles, median of {a.repeat}")
+    print(f"| run | wall (s) | speed-up |")
+    print(f"|---|---:|---:|")
+    for name, _, _ in variants:
+        w = statistics.median(walls[name])
+        print(f"| {name} | {w:.2f} | {base / w:.2f} |")
+    par = last[variants[2][0]].get("parallel")
+    if par:
+        print()
+        print("| 2 ranks: per step | |")
+        print("|---|---:|")
+        for k in ["migrations", "repartitions", "halo_per_evaluation_mean", "bytes_sent_per_step",
+                  "particles_per_rank_max", "particles_per_rank_min"]:
+            print(f"| {k} | {par[k]:.6g} |")
+    json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{a.dim}d.json"), "w"), indent=1)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
