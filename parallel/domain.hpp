@@ -25,6 +25,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "grid/partition.hpp"
@@ -346,17 +347,23 @@ class Domain final : public Decomposition<D> {
     if (comm_.distributed()) MPI_Allreduce(&bits, &all, 1, MPI_UINT64_T, MPI_BOR, comm_.get());
     return all;
   }
+  // What a particle carries: everything when it moves to another rank (or into a
+  // checkpoint), all but its recorded state when it is a halo copy (only a particle's own
+  // rank re-evaluates at it): 112 of its 290 bytes in 2D.
+  enum class Scope { whole, halo };
   template <class F>
-  void each_present(Set& p, F&& f) const {
+  void each_present(Set& p, F&& f, Scope scope = Scope::whole) const {
     int i = 0;
     sph::for_each_field(p, [&](const auto&, auto& a) {
-      if (present_ >> i & 1) f(a);
+      using T = typename std::remove_reference_t<decltype(a)>::value_type;
+      const bool recorded = std::is_same_v<T, sph::EvaluatedState<D>>;
+      if (present_ >> i & 1 && !(scope == Scope::halo && recorded)) f(a);
       ++i;
     });
   }
-  std::size_t bytes_per_particle(Set& p) const {
+  std::size_t bytes_per_particle(Set& p, Scope scope = Scope::whole) const {
     std::size_t b = 0;
-    each_present(p, [&](auto& a) { b += sizeof(a[0]); });
+    each_present(p, [&](auto& a) { b += sizeof(a[0]); }, scope);
     return b;
   }
   void resize_present(Set& p, std::size_t n) const {
@@ -365,31 +372,33 @@ class Domain final : public Decomposition<D> {
       a.resize(n, sph::zero_value<T>());
     });
   }
-  void pack(Set& p, const std::vector<std::uint32_t>& which, std::vector<std::byte>& out) const {
-    const std::size_t bytes = bytes_per_particle(p);
+  void pack(Set& p, const std::vector<std::uint32_t>& which, std::vector<std::byte>& out,
+            Scope scope = Scope::whole) const {
+    const std::size_t bytes = bytes_per_particle(p, scope);
     out.resize(which.size() * bytes);
     std::size_t offset = 0;
     each_present(p, [&](auto& a) {
       const std::size_t s = sizeof(a[0]);
       for (std::size_t j = 0; j < which.size(); ++j) std::memcpy(out.data() + j * bytes + offset, &a[which[j]], s);
       offset += s;
-    });
+    }, scope);
   }
-  void unpack(Set& p, const std::vector<std::byte>& in, std::size_t first) const {
-    const std::size_t bytes = bytes_per_particle(p), count = in.size() / bytes;
+  void unpack(Set& p, const std::vector<std::byte>& in, std::size_t first, Scope scope = Scope::whole) const {
+    const std::size_t bytes = bytes_per_particle(p, scope), count = in.size() / bytes;
     std::size_t offset = 0;
     each_present(p, [&](auto& a) {
       const std::size_t s = sizeof(a[0]);
       for (std::size_t j = 0; j < count; ++j) std::memcpy(&a[first + j], in.data() + j * bytes + offset, s);
       offset += s;
-    });
+    }, scope);
   }
   void send_state(Set& p, const Plan& pl) {
+    const std::size_t bytes = bytes_per_particle(p, Scope::halo);
     std::vector<std::vector<std::byte>> out(pl.ranks.size());
-    for (std::size_t i = 0; i < pl.ranks.size(); ++i) pack(p, pl.send[i], out[i]);
-    std::vector<std::byte> in(pl.total * bytes_per_particle(p));
-    swap_with_neighbours(pl, out, in, bytes_per_particle(p));
-    unpack(p, in, pl.n_real);
+    for (std::size_t i = 0; i < pl.ranks.size(); ++i) pack(p, pl.send[i], out[i], Scope::halo);
+    std::vector<std::byte> in(pl.total * bytes);
+    swap_with_neighbours(pl, out, in, bytes);
+    unpack(p, in, pl.n_real, Scope::halo);
   }
 
   // Every real particle to the rank that owns its position (any rank: MPI_Alltoallv).

@@ -4,6 +4,7 @@
 // ranks give the serial run's gauges, burn and conservation to round-off.
 #include <gtest/gtest.h>
 #include <mpi.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -323,6 +324,7 @@ int main(int argc, char** argv) {
   // Registered first, so it runs last: after sc's and PETSc's finalisation (BUILD-NOTES).
   std::atexit([] { MPI_Finalize(); });
   ::testing::InitGoogleTest(&argc, argv);
+  omp_set_num_threads(1);  // two ranks on two cores: OpenMP's threads would only wait for each other
   const int failed = RUN_ALL_TESTS();
   int any = 0;
   MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
