@@ -52,22 +52,23 @@ def main():
     sets = deck_sets(a.dim, a.res, a.t_end)
     out = os.path.join(ROOT, "bench", "out", "mpi")
     os.makedirs(out, exist_ok=True)
-    variants = [("serial, 1 thread", [], 1), ("serial, 2 threads (OpenMP)", [], 2),
-                ("2 ranks x 1 thread (MPI)", MPIRUN + ["-np", "2"], 1)]
-    walls = {name: [] for name, _, _ in variants}
+    variants = [("serial, 1 thread", [], 1, "serial_1"), ("serial, 2 threads (OpenMP)", [], 2, "openmp_2"),
+                ("2 ranks x 1 thread (MPI)", MPIRUN + ["-np", "2"], 1, "mpi_2")]
+    walls = {name: [] for name, _, _, _ in variants}
     last = {}
     for _ in range(a.repeat):  # interleaved, so that the machine's drift hits all alike
-        for name, prefix, threads in variants:
-            s = run(prefix, threads, sets, os.path.join(out, name.split(",")[0].split()[0] + str(threads)))
-            walls[name].append(s["run"]["wall_s"] if "run" in s else s["wall_s"])
+        for name, prefix, threads, slug in variants:
+            s = run(prefix, threads, sets, os.path.join(out, f"{a.dim}d_{slug}"))
+            walls[name].append(s["wall_s"])
             last[name] = s
     base = statistics.median(walls[variants[0][0]])
     first = last[variants[0][0]]
     print(f"{a.dim}D flyer_width, d/dx = {a.res:g}, t_end = {a.t_end} us, "
-          f"{first['particles']['initial'] if 'particles' in first else '?'} particles, median of {a.repeat}")
+          f"{first['particles']['initial']} particles, {first['steps']} steps, {first['neighbours_mean']:.1f} "
+          f"neighbours, median of {a.repeat}")
     print(f"| run | wall (s) | speed-up |")
     print(f"|---|---:|---:|")
-    for name, _, _ in variants:
+    for name, _, _, _ in variants:
         w = statistics.median(walls[name])
         print(f"| {name} | {w:.2f} | {base / w:.2f} |")
     par = last[variants[2][0]].get("parallel")
@@ -78,6 +79,10 @@ def main():
         for k in ["migrations", "repartitions", "halo_per_evaluation_mean", "bytes_sent_per_step",
                   "particles_per_rank_max", "particles_per_rank_min"]:
             print(f"| {k} | {par[k]:.6g} |")
+        # What the halo's size predicts: two full copies a step (the fill before the
+        # evaluation, the refill after the kick) and the time-centred velocity twice.
+        sent = par["bytes_sent_per_step"] / par["halo_per_evaluation_mean"]
+        print(f"| bytes per halo particle per step | {sent:.0f} |")
     json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{a.dim}d.json"), "w"), indent=1)
 
 
