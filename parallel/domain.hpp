@@ -388,7 +388,7 @@ class Domain final : public Decomposition<D> {
     std::size_t offset = 0;
     each_present(p, [&](auto& a) {
       const std::size_t s = sizeof(a[0]);
-      for (std::size_t j = 0; j < count; ++j) std::memcpy(&a[first + j], in.data() + j * bytes + offset, s);
+      for (std::size_t j = 0; j < count; ++j) std::memcpy(static_cast<void*>(&a[first + j]), in.data() + j * bytes + offset, s);
       offset += s;
     }, scope);
   }

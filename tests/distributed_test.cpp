@@ -97,7 +97,9 @@ TEST(Halo, HoldsEveryParticleWithinReachWhileParticlesCrossRanks) {
     for (std::size_t a = 0; a < p.n_real; ++a)
       for (const auto& q : all) {
         const double dist = std::hypot(q.x - p.x[a][0], q.y - p.x[a][1]);
-        if (dist < reach) ASSERT_TRUE(here.count(q.id)) << "step " << step << ": id " << q.id << " missing";
+        if (dist < reach) {
+          ASSERT_TRUE(here.count(q.id)) << "step " << step << ": id " << q.id << " missing";
+        }
       }
     // The halo copies carry their owners' state.
     std::map<std::uint64_t, std::pair<double, double>> at;
@@ -108,7 +110,9 @@ TEST(Halo, HoldsEveryParticleWithinReachWhileParticlesCrossRanks) {
     }
     for (std::size_t a = 0; a < p.n_real; ++a) p.x[a] += dt * p.v[a];
   }
-  if (world().distributed()) EXPECT_GT(d.stats().migrations, 2) << "the shear should have moved particles across";
+  if (world().distributed()) {
+    EXPECT_GT(d.stats().migrations, 2) << "the shear should have moved particles across";
+  }
   EXPECT_EQ(migrations, d.stats().migrations);
 }
 

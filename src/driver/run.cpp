@@ -89,7 +89,7 @@ void on_first_rank(const parallel::Comm& comm, F&& f) {
 }
 
 // What a distributed run cannot do yet, refused before it starts.
-void check_distributable(const RunConfig& cfg, const RunOptions& opt) {
+void check_distributable(const RunConfig& cfg) {
   auto refuse = [](const std::string& what) {
     throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
   };
@@ -503,7 +503,7 @@ RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, st
   const parallel::Comm comm = parallel::launched_world();
   const RunConfig cfg = make_config(deck, comm.distributed());
   omp_set_num_threads(cfg.threads);
-  if (comm.distributed()) check_distributable(cfg, opt);
+  if (comm.distributed()) check_distributable(cfg);
   // The estimate is the whole run's, against one machine's memory: a distributed run's
   // ranks share it only when they share the machine, so it is checked there alone.
   if (!opt.force && !opt.restart && !comm.distributed()) check_resources(estimate_run(cfg), cfg, out_dir);
