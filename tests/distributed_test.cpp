@@ -199,7 +199,9 @@ void expect_same(const Outcome<D>& a, const Outcome<D>& b) {
     ASSERT_EQ(a.P[g].size(), b.P[g].size());
     for (std::size_t k = 0; k < a.P[g].size(); ++k) {
       EXPECT_NEAR(a.P[g][k], b.P[g][k], 1e-9 * peak) << "gauge " << g << " sample " << k;
-      if (!a.F[g].empty()) EXPECT_NEAR(a.F[g][k], b.F[g][k], 1e-9) << "gauge " << g << " sample " << k;
+      if (!a.F[g].empty()) {
+        EXPECT_NEAR(a.F[g][k], b.F[g][k], 1e-9) << "gauge " << g << " sample " << k;
+      }
     }
   }
   EXPECT_NEAR(a.max_F, b.max_F, 1e-9);
