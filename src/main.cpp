@@ -244,12 +244,14 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 64;
   } catch (const ignis::io::DirectoryRefusal& e) {
+    if (!ignis::parallel::launched_world().root()) return 64;
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 64;
   } catch (const ignis::io::OutputError& e) {
     fmt::print(stderr, "ignis: {}\n", e.what());
     return 2;
   } catch (const ignis::ResourceRefusal& e) {
+    if (!ignis::parallel::launched_world().root()) return 3;
     fmt::print(stderr, "ignis: refused: {}\n", e.what());
     return 3;
   } catch (const std::exception& e) {
