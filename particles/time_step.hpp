@@ -374,7 +374,12 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
     if (!any_held || !p.held[a])
       p.e[a] = w.e_start[a] + h * (w.heating[a] + w.conduction_start[a] + r.de_conduction[a]);
   apply_boundaries(p, w.rates, bc);
-  if (w.halo) w.halo->refill(p);
+  // What the kick (and a crossing of a symmetry plane) changed and is read before the next
+  // evaluation's fill: the burn's smoothing weighs the neighbours' F (unchanged) by m / rho
+  // and W(|x_a - x_b|, h).
+  refresh_halo(w.halo, p.x, n);
+  refresh_halo(w.halo, p.rho, n);
+  refresh_halo(w.halo, p.h, n);
   refresh_ghosts(p);
 }
 

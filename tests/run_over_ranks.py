@@ -20,8 +20,9 @@ import numpy as np
 
 ignis, deck = sys.argv[1], sys.argv[2]
 MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", "2"]
+# The burn's smoothing on: it reads the other ranks' burnt F through the halo.
 SETS = ["output.snapshots=true", "output.snapshot_interval_us=0.02", "time.end_us=0.08",
-        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false"]
+        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false", "reaction.smoothing=true"]
 
 out = tempfile.mkdtemp(prefix="ignis_run_ranks.")
 
@@ -67,7 +68,8 @@ def compare(x, y, path):
         for k in x:
             if k in y and not (path == "" and k in skip):
                 compare(x[k], y[k], f"{path}.{k}")
-    elif isinstance(x, float) and isinstance(y, float):
+    elif isinstance(x, (int, float)) and isinstance(y, (int, float)) and not isinstance(x, bool) and (
+            isinstance(x, float) or isinstance(y, float)):  # 710 and 710.0000000000002
         check(abs(x - y) <= 1e-9 * max(1.0, abs(x)), f"{path}: {x!r} against {y!r}")
     else:
         check(x == y, f"{path}: {x!r} against {y!r}")

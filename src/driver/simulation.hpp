@@ -166,7 +166,7 @@ class Simulation {
     ++steps_;
     if (domain_) domain_->stepped();
     if (reaction_) {
-      reaction_->burn(p, work_.neighbours, dt_, t_, comm_);
+      reaction_->burn(p, work_.neighbours, dt_, t_, comm_, domain_.get());
       sph::refresh_ghosts(p);
     }
     const std::size_t n = n_total_ = count_all();

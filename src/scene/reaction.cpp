@@ -39,7 +39,7 @@ double Reaction::t_det() const {
 
 template <int D>
 void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
-                    double t, const parallel::Comm& comm) {
+                    double t, const parallel::Comm& comm, sph::Halo<D>* halo) {
   const auto crossing = cfg_.land_on_F0max ? materials::F0maxCrossing::land
                                            : materials::F0maxCrossing::step_over;
   const double rho_ignite = eos_.unreacted.rho0 * (1.0 + ig_.a);
@@ -68,7 +68,12 @@ void Reaction::burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours
   step_max = comm.max(step_max);
   stats_.sum += comm.sum(n_sub_sum);
   stats_.count += comm.sum(reacting);
-  if (cfg_.smoothing) smooth(p, neighbours, F_old_);
+  if (cfg_.smoothing) {
+    // A neighbour on another rank burns there: its copy here takes its new F, as a local
+    // neighbour's is (its images keep the F of before, as a serial run's do).
+    sph::refresh_halo(halo, p.F, p.n_real);
+    smooth(p, neighbours, F_old_);
+  }
   stats_.max = std::max(stats_.max, step_max);
   stats_.step_max_sum += static_cast<double>(step_max);
   ++stats_.steps;
@@ -121,7 +126,7 @@ double Reaction::f_d() const { return detonated() ? cfg_.L0 / L_run() : max_F_ -
 }  // namespace ignis
 
 namespace ignis {
-template void Reaction::burn<1>(sph::ParticleSet<1>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
-template void Reaction::burn<2>(sph::ParticleSet<2>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
-template void Reaction::burn<3>(sph::ParticleSet<3>&, const sph::NeighbourList&, double, double, const parallel::Comm&);
+template void Reaction::burn<1>(sph::ParticleSet<1>&, const sph::NeighbourList&, double, double, const parallel::Comm&, sph::Halo<1>*);
+template void Reaction::burn<2>(sph::ParticleSet<2>&, const sph::NeighbourList&, double, double, const parallel::Comm&, sph::Halo<2>*);
+template void Reaction::burn<3>(sph::ParticleSet<3>&, const sph::NeighbourList&, double, double, const parallel::Comm&, sph::Halo<3>*);
 }  // namespace ignis

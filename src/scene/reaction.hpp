@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "parallel/comm.hpp"
+#include "particles/halo.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 #include "src/deck/config.hpp"
@@ -43,10 +44,11 @@ class Reaction {
 
   // Burns every real pellet particle over dt at its post-step (rho, e); updates F and P.
   // `neighbours` (the step's last lists) are used only by the optional smoothing.
-  // In a distributed run the figures are reduced over `comm`'s ranks.
+  // In a distributed run the figures are reduced over `comm`'s ranks, and the smoothing
+  // sees the other ranks' burnt F through `halo`.
   template <int D>
   void burn(sph::ParticleSet<D>& p, const sph::NeighbourList& neighbours, double dt,
-            double t_end_of_step, const parallel::Comm& comm = {});
+            double t_end_of_step, const parallel::Comm& comm = {}, sph::Halo<D>* halo = nullptr);
 
   double max_F() const { return max_F_; }
   // By the deck's rule.
