@@ -79,10 +79,22 @@ class Domain final : public Decomposition<D> {
   double reach() const { return reach_; }
   double skin() const { return skin_; }
 
-  // A set that every rank built whole (the scene): split by weight, each rank keeps its
-  // share. Collective.
-  void distribute(Set& p) {
+  // The scene, which every rank built whole (or its share of it: SceneShare), split by
+  // weight: each rank keeps or receives what it owns. Collective.
+  void distribute(Set& p, bool whole = true) {
     present_ = present_fields(p);
+    if (!whole) {
+      send_to_owners(p);  // by the even first split, so that each rank weighs its leaves
+      std::vector<int> w(partition_->leaves().size(), 0);
+      for (std::size_t a = 0; a < p.n_real; ++a)
+        if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
+      partition_->repartition(w);
+      neighbours_ = partition_->neighbours();
+      index_mirrors();
+      send_to_owners(p);
+      stats_.migrated = 0;
+      return;
+    }
     std::vector<int> w(partition_->leaves().size(), 0);
     for (std::size_t a = 0; a < p.n_real; ++a)
       if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);

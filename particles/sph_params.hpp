@@ -56,9 +56,11 @@ struct MaterialProps {
   double rest_sound_speed = 0, rest_density = 0;
 };
 
-// rest_sound_speed and rest_density of each material from the particles of the initial state.
-template <int D>
-void rest_state_of(const ParticleSet<D>& p, std::vector<MaterialProps>& props) {
+// rest_sound_speed and rest_density of each material from the particles of the initial
+// state, where each process may hold a share of them: `reduce(c, rho)` takes the least c
+// and the largest rho of every material over all of them.
+template <int D, class Reduce>
+void rest_state_of(const ParticleSet<D>& p, std::vector<MaterialProps>& props, Reduce&& reduce) {
   std::vector<double> c(props.size(), std::numeric_limits<double>::infinity()), rho(props.size(), 0.0);
   for (std::size_t a = 0; a < p.n_real; ++a) {
     const auto m = static_cast<std::size_t>(p.material[a]);
@@ -67,10 +69,17 @@ void rest_state_of(const ParticleSet<D>& p, std::vector<MaterialProps>& props) {
     c[m] = std::min(c[m], p.c[a]);
     rho[m] = std::max(rho[m], p.rho[a]);
   }
+  reduce(c, rho);
   for (std::size_t m = 0; m < props.size(); ++m) {
     props[m].rest_sound_speed = std::isfinite(c[m]) ? c[m] : 0.0;  // no particle of it
     props[m].rest_density = rho[m];
   }
+}
+
+// The same from particles all here.
+template <int D>
+void rest_state_of(const ParticleSet<D>& p, std::vector<MaterialProps>& props) {
+  rest_state_of(p, props, [](std::vector<double>&, std::vector<double>&) {});
 }
 
 // s_a = (m_a / rho_rest)^(1/D); 0 (no core) for a material without a rest state.

@@ -150,12 +150,14 @@ struct Outcome {
   long steps = 0;
 };
 
+// `share`: each rank builds only its share of the scene (as ignis run does).
 template <int D>
-Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose) {
+Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose, bool share = false) {
   const RunConfig cfg = make_config(deck, comm.distributed() || decompose);
   ParallelSettings par = cfg.parallel;
   par.decompose_one_rank = decompose;
-  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction, comm, par);
+  const SceneShare part = share ? SceneShare{comm.rank(), comm.size()} : SceneShare{};
+  Simulation<D> sim(make_scene<D>(cfg, part), cfg.sph, step_settings(cfg), cfg.reaction, comm, par);
   diagnostics::Gauges g(cfg.gauge_depths, cfg.gauge_interval, cfg.gauges_follow_material,
                         sim.scene().gauge_material);
   sim.start();
@@ -241,8 +243,8 @@ snapshots = false
 TEST(DistributedRun, TwoDimensionalFlyerGivesTheSerialGaugesBurnAndConservation) {
   const auto deck = deck::Deck::parse(kFlyer2D, "distributed_2d");
   const auto serial = run<2>(deck, {}, false);
-  const auto spread = run<2>(deck, world(), true);
-  expect_same(serial, spread);
+  expect_same(serial, run<2>(deck, world(), true));
+  expect_same(serial, run<2>(deck, world(), true, true));  // no rank built the whole scene
 }
 
 TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
@@ -251,8 +253,7 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
                                        "pellet.length_mm=0.2", "flyer.width_um=150", "resolution.d_over_dx=3",
                                        "time.end_us=0.03", "gauges.positions_mm=[0.02, 0.1]"});
   const auto serial = run<3>(deck, {}, false);
-  const auto spread = run<3>(deck, world(), true);
-  expect_same(serial, spread);
+  expect_same(serial, run<3>(deck, world(), true, true));
 }
 
 // Every rank's real particles by id: position, velocity and energy.

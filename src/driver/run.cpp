@@ -316,7 +316,8 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   std::function<double()> wall = [wall0] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
-  Simulation<D> sim(make_scene<D>(cfg), cfg.sph, step_settings(cfg), cfg.reaction, comm,
+  const SceneShare share{comm.rank(), comm.size()};  // no rank builds the whole scene
+  Simulation<D> sim(make_scene<D>(cfg, share), cfg.sph, step_settings(cfg), cfg.reaction, comm,
                     cfg.parallel);
   const auto& p = sim.particles();
 

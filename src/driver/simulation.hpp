@@ -99,7 +99,10 @@ class Simulation {
                         scene_.reactive_material, rest_energy_of(scene_.reactive_material));
     }
     scene_.materials.derive(p);
-    sph::rest_state_of(p, prm_.materials);
+    sph::rest_state_of(p, prm_.materials, [this](std::vector<double>& c, std::vector<double>& rho) {
+      comm_.min(c);
+      comm_.max(rho);
+    });
     if constexpr (D > 1) p.evaluated.assign(p.size(), {});  // their reorders re-evaluate at it
     if (comm_.distributed() || par_.decompose_one_rank) distribute();
     particles_initial_ = particles_max_ = n_total_ = count_all();
@@ -224,6 +227,7 @@ class Simulation {
     }
     domain_.reset();
     work_ = sph::StepWorkspace<D>{};
+    scene_.whole = true;  // every rank read every particle
     if (split) distribute();
     n_total_ = count_all();
     sph::reorder_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive(),
@@ -319,6 +323,7 @@ class Simulation {
       auto& p = scene_.particles;
       std::array<double, D> lo, hi;
       double h_max = 0;
+      const bool whole = scene_.whole;
       for (int k = 0; k < D; ++k) {
         lo[k] = std::numeric_limits<double>::infinity();
         hi[k] = -lo[k];
@@ -330,8 +335,17 @@ class Simulation {
           hi[k] = std::max(hi[k], p.x[a][k]);
         }
       }
+      std::vector<double> down(lo.begin(), lo.end()), up(hi.begin(), hi.end());
+      down.push_back(-h_max);
+      comm_.min(down);
+      comm_.max(up);
+      for (int k = 0; k < D; ++k) {
+        lo[k] = down[k];
+        hi[k] = up[k];
+      }
+      h_max = -down[D];
       auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance);
-      d->distribute(p);
+      d->distribute(p, whole);
       work_.halo = d.get();
       work_.sort_interval = 0;  // the migrations reorder
       domain_ = std::move(d);
@@ -341,9 +355,12 @@ class Simulation {
   // state).
   double rest_energy_of(int material) const {
     const auto& p = scene_.particles;
-    for (std::size_t a = 0; a < p.n_real; ++a)
-      if (p.material[a] == material) return p.e[a];
-    throw std::invalid_argument("the scene has no particle of its reactive material");
+    double e = -std::numeric_limits<double>::infinity();  // a share may hold none of it
+    for (std::size_t a = 0; a < p.n_real && std::isinf(e); ++a)
+      if (p.material[a] == material) e = p.e[a];
+    e = comm_.max(e);
+    if (std::isinf(e)) throw std::invalid_argument("the scene has no particle of its reactive material");
+    return e;
   }
   void init_dissipation() {
     const auto& d = prm_.dissipation;

@@ -16,10 +16,22 @@ struct Fill {
   int material;
 };
 
+// Places particles, or this rank's share of them (SceneShare); ids are places.
 template <int D>
-void add_particle(sph::ParticleSet<D>& p, const sph::Vec<D>& x, double mass, const Fill& f) {
+struct Placer {
+  sph::ParticleSet<D>& p;
+  SceneShare share;
+  std::uint64_t placed = 0;
+};
+
+template <int D>
+void add_particle(Placer<D>& to, const sph::Vec<D>& x, double mass, const Fill& f) {
+  const std::uint64_t place = to.placed++;
+  if (!to.share.keeps(place)) return;
+  auto& p = to.p;
   const std::size_t a = p.size();
   p.resize(a + 1);
+  p.id[a] = place;
   p.x[a] = x;
   p.v[a] = sph::Vec<D>::Zero();
   p.v[a][0] = f.v;
@@ -33,7 +45,7 @@ void add_particle(sph::ParticleSet<D>& p, const sph::Vec<D>& x, double mass, con
 // A box [lo, hi) filled with a lattice of about spacing dx, each particle carrying the mass
 // of its lattice cell.
 template <int D>
-std::size_t fill_box(sph::ParticleSet<D>& p, const sph::Vec<D>& lo, const sph::Vec<D>& hi,
+std::size_t fill_box(Placer<D>& p, const sph::Vec<D>& lo, const sph::Vec<D>& hi,
                      double dx, const Fill& f) {
   const sph::Lattice<D> l = sph::lattice<D>(lo, hi, dx);
   for (const auto& x : l.x) add_particle(p, x, f.rho * l.cell_volume, f);
@@ -44,7 +56,7 @@ std::size_t fill_box(sph::ParticleSet<D>& p, const sph::Vec<D>& lo, const sph::V
 // mid-surface (radius R) has the flat flyer's width W as its arc length, so thickness and mass
 // are the flat flyer's; the front apex touches the pellet at the origin. Particles sit on a
 // polar lattice (layers dx apart, arc spacing about dx), each with the mass of its polar cell.
-std::size_t fill_curved_flyer(sph::ParticleSet<2>& p, double d, double W, double R, double dx,
+std::size_t fill_curved_flyer(Placer<2>& p, double d, double W, double R, double dx,
                               bool half, const Fill& f) {
   const double centre = -(R + 0.5 * d);
   const double theta_max = 0.5 * W / R;
@@ -105,7 +117,7 @@ MaterialTable flyer_scene_materials(const RunConfig& c) {
 }
 
 template <int D>
-Scene<D> make_flyer_scene(const RunConfig& c) {
+Scene<D> make_flyer_scene(const RunConfig& c, const SceneShare& share) {
   Scene<D> s;
   s.materials = flyer_scene_materials(c);
   const Material& flyer_mat = s.materials[kFlyerMaterial];
@@ -115,6 +127,7 @@ Scene<D> make_flyer_scene(const RunConfig& c) {
   const double pellet_e0 = sc.pellet_zero_pressure ? pellet_mat.zero_pressure_energy() : 0.0;
   const double h = sc.h_over_dx * sc.dx;
   auto& p = s.particles;
+  Placer<D> place{p, share};
   const Fill flyer{flyer_mat.rho0(), 0.0, sc.velocity, h, kFlyerMaterial};
   const Fill pellet{rho_p, pellet_e0, 0.0, h, kPelletMaterial};
   std::size_t n_flyer = 0;
@@ -124,15 +137,17 @@ Scene<D> make_flyer_scene(const RunConfig& c) {
   transverse_extent<D>(sc, sc.width, lo, hi);
   if constexpr (D == 2) {
     if (sc.radius > 0)
-      n_flyer = fill_curved_flyer(p, sc.thickness, sc.width, sc.radius, sc.dx,
+      n_flyer = fill_curved_flyer(place, sc.thickness, sc.width, sc.radius, sc.dx,
                                   sc.symmetry == Symmetry::half, flyer);
   }
-  if (n_flyer == 0) n_flyer = fill_box<D>(p, lo, hi, sc.dx, flyer);
+  if (n_flyer == 0) n_flyer = fill_box<D>(place, lo, hi, sc.dx, flyer);
   lo[0] = 0.0;
   hi[0] = sc.pellet_length;
   transverse_extent<D>(sc, sc.pellet_width, lo, hi);
-  const std::size_t n_pellet = fill_box<D>(p, lo, hi, sc.dx, pellet);
+  const std::size_t n_pellet = fill_box<D>(place, lo, hi, sc.dx, pellet);
   p.n_real = p.size();
+  p.next_id = place.placed;
+  s.whole = share.ranks == 1;
   s.boundaries = make_boundaries<D>(sc);
   if (s.materials.any_failure()) p.failed.assign(p.size(), 0);
   if (s.materials.any_strength()) p.enable_strength();
@@ -166,8 +181,8 @@ double flyer_scene_particles(const RunConfig& c) {
   }
 }
 
-template Scene<1> make_flyer_scene<1>(const RunConfig&);
-template Scene<2> make_flyer_scene<2>(const RunConfig&);
-template Scene<3> make_flyer_scene<3>(const RunConfig&);
+template Scene<1> make_flyer_scene<1>(const RunConfig&, const SceneShare&);
+template Scene<2> make_flyer_scene<2>(const RunConfig&, const SceneShare&);
+template Scene<3> make_flyer_scene<3>(const RunConfig&, const SceneShare&);
 
 }  // namespace ignis

@@ -19,6 +19,6 @@ MaterialTable flyer_scene_materials(const RunConfig& c);
 double flyer_scene_particles(const RunConfig& c);
 
 template <int D>
-Scene<D> make_flyer_scene(const RunConfig& c);
+Scene<D> make_flyer_scene(const RunConfig& c, const SceneShare& share = {});
 
 }  // namespace ignis

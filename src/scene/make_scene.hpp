@@ -10,10 +10,12 @@
 
 namespace ignis {
 
+// `share`: a distributed run's rank builds its share of a flyer scene (the verification
+// scenes are small: built whole).
 template <int D>
-Scene<D> make_scene(const RunConfig& c) {
+Scene<D> make_scene(const RunConfig& c, const SceneShare& share = {}) {
   const std::string& kind = c.scene.kind;
-  if (!is_gas_scene(kind)) return make_flyer_scene<D>(c);
+  if (!is_gas_scene(kind)) return make_flyer_scene<D>(c, share);
   if (kind.rfind("sod", 0) == 0)
     return sod_scene<D>(c.gas.dx, c.gas.layers, c.gas.right_spacing_ratio, c.scene.h_over_dx);
   if constexpr (D == 3) {

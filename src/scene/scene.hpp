@@ -1,6 +1,7 @@
 // What every scene hands the simulation: the particles in their initial state, the boundary
 // conditions, the material table, and what the diagnostics need to know of the scene.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,17 @@ struct Scene {
   // The bodies by name and particle count, and facts of the set-up, for logs and `info`.
   std::vector<std::pair<std::string, std::size_t>> bodies;
   std::vector<std::string> facts;
+  // False when this process holds only its share of the particles (SceneShare): the counts
+  // in `bodies` are still the whole scene's.
+  bool whole = true;
+};
+
+// A distributed run's ranks build their shares of a scene: every `ranks`-th particle in the
+// placing order from `rank` on, so that no rank holds the whole scene. A particle's id is
+// its place in that order on any number of ranks.
+struct SceneShare {
+  long rank = 0, ranks = 1;
+  bool keeps(std::uint64_t place) const { return static_cast<long>(place % static_cast<std::uint64_t>(ranks)) == rank; }
 };
 
 }  // namespace ignis
