@@ -24,27 +24,39 @@ double lattice_count(const Vec<D>& lo, const Vec<D>& hi, double dx) {
   return total;
 }
 
-template <int D>
-Lattice<D> lattice(const Vec<D>& lo, const Vec<D>& hi, double dx) {
+// Calls f(x, cell_volume) for each site of the lattice, in its order, without storing them
+// (a distributed run's rank keeps only its share of a body).
+template <int D, class F>
+void for_each_site(const Vec<D>& lo, const Vec<D>& hi, double dx, F&& f) {
   Eigen::Array<long, D, 1> n;
   Vec<D> step;
-  Lattice<D> l;
-  l.cell_volume = 1;
+  double cell_volume = 1;
   long total = 1;
   for (int k = 0; k < D; ++k) {
     n[k] = std::max(1L, std::lround((hi[k] - lo[k]) / dx));
     step[k] = (hi[k] - lo[k]) / static_cast<double>(n[k]);
-    l.cell_volume *= step[k];
+    cell_volume *= step[k];
     total *= n[k];
   }
-  l.x.resize(static_cast<std::size_t>(total));
+  Vec<D> x;
   for (long q = 0; q < total; ++q) {
     long rest = q;
     for (int k = 0; k < D; ++k) {
-      l.x[q][k] = lo[k] + (static_cast<double>(rest % n[k]) + 0.5) * step[k];
+      x[k] = lo[k] + (static_cast<double>(rest % n[k]) + 0.5) * step[k];
       rest /= n[k];
     }
+    f(x, cell_volume);
   }
+}
+
+template <int D>
+Lattice<D> lattice(const Vec<D>& lo, const Vec<D>& hi, double dx) {
+  Lattice<D> l;
+  l.x.reserve(static_cast<std::size_t>(lattice_count<D>(lo, hi, dx)));
+  for_each_site<D>(lo, hi, dx, [&l](const Vec<D>& x, double volume) {
+    l.x.push_back(x);
+    l.cell_volume = volume;
+  });
   return l;
 }
 

@@ -47,9 +47,12 @@ void add_particle(Placer<D>& to, const sph::Vec<D>& x, double mass, const Fill& 
 template <int D>
 std::size_t fill_box(Placer<D>& p, const sph::Vec<D>& lo, const sph::Vec<D>& hi,
                      double dx, const Fill& f) {
-  const sph::Lattice<D> l = sph::lattice<D>(lo, hi, dx);
-  for (const auto& x : l.x) add_particle(p, x, f.rho * l.cell_volume, f);
-  return l.x.size();
+  std::size_t sites = 0;
+  sph::for_each_site<D>(lo, hi, dx, [&](const sph::Vec<D>& x, double volume) {
+    add_particle(p, x, f.rho * volume, f);
+    ++sites;
+  });
+  return sites;
 }
 
 // A 2D flyer curved about a centre behind it: a circular shell of thickness d whose
