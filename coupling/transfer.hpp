@@ -69,14 +69,12 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
   // Every intensive field: the mass-weighted mean over what each new particle received; the
   // initial position: the new position less the mean displacement x - x0.
   std::apply([&](const auto&... fl) {
-    auto mean = [&](const auto& field) {
+    auto mean_of = [&](const auto& field) {
       const bool lagrangian = field.transfer == sph::Transfer::lagrangian;
       if (field.transfer != sph::Transfer::intensive && !lagrangian) return;
       const auto& old_values = from.*(field.member);
       auto& new_values = to.*(field.member);
       using T = typename std::remove_reference_t<decltype(old_values)>::value_type;
-      if constexpr (std::is_same_v<T, sph::EvaluatedState<D>>) return;  // a record, not a state
-      else {
       if (old_values.empty()) return;
       auto value = [&](std::size_t a) -> T {
         if constexpr (std::is_same_v<T, sph::Vec<D>>)
@@ -99,7 +97,10 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
         else
           new_values[j] = mean_value;
       }
-      }
+    };
+    auto mean = [&](const auto& field) {
+      using T = typename std::remove_reference_t<decltype(from.*(field.member))>::value_type;
+      if constexpr (!std::is_same_v<T, sph::EvaluatedState<D>>) mean_of(field);  // a record, not a state
     };
     (mean(fl), ...);
   }, Set::fields());
