@@ -19,6 +19,7 @@
 #include <string>
 
 #include "grid/forest.hpp"
+#include "grid/p4est_brick.hpp"
 #include "grid/p4est_session.hpp"
 
 namespace ignis::grid {
@@ -92,26 +93,13 @@ void collect_face(p4est_iter_face_info_t* info, void* user) {
 }  // namespace
 
 template <>
-struct Forest<kD>::Impl {
-  p4est_connectivity_t* conn = nullptr;
+struct Forest<kD>::Impl : Brick {
   p4est_t* forest = nullptr;
   std::array<double, kD> lo{};
   double tree_size = 0;
-  std::array<int, kD> trees{};
-  std::vector<p4est_topidx_t> tree_at;  // the tree at brick position i + nx (j + ny k)
 
   ~Impl() {
     if (forest) p4est_destroy(forest);
-    if (conn) p4est_connectivity_destroy(conn);
-  }
-  std::array<double, 3> corner(p4est_topidx_t t, const p4est_quadrant_t* q) const {
-    std::array<double, 3> v{};
-#ifndef P4_TO_P8
-    p4est_qcoord_to_vertex(conn, t, q->x, q->y, v.data());
-#else
-    p4est_qcoord_to_vertex(conn, t, q->x, q->y, q->z, v.data());
-#endif
-    return v;
   }
 };
 
@@ -130,24 +118,8 @@ Forest<kD>::Forest(const std::array<double, kD>& lo, double tree_size, const std
   ensure_p4est();
   impl_->lo = lo;
   impl_->tree_size = tree_size;
-  impl_->trees = trees;
-#ifndef P4_TO_P8
-  impl_->conn = p4est_connectivity_new_brick(trees[0], trees[1], 0, 0);
-#else
-  impl_->conn = p8est_connectivity_new_brick(trees[0], trees[1], trees[2], 0, 0, 0);
-#endif
+  impl_->build(trees);
   impl_->forest = p4est_new_ext(MPI_COMM_SELF, impl_->conn, 0, min_level, 1, sizeof(Source), nullptr, nullptr);
-  std::size_t cells = 1;
-  for (int t : trees) cells *= static_cast<std::size_t>(t);
-  impl_->tree_at.assign(cells, -1);
-  p4est_quadrant_t origin;
-  std::memset(&origin, 0, sizeof origin);
-  for (p4est_topidx_t t = 0; t < impl_->conn->num_trees; ++t) {
-    const auto v = impl_->corner(t, &origin);
-    std::size_t index = 0;
-    for (int k = kD - 1; k >= 0; --k) index = index * static_cast<std::size_t>(trees[k]) + static_cast<std::size_t>(std::lround(v[k]));
-    impl_->tree_at[index] = t;
-  }
   refresh();
 }
 

@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "grid/p4est_brick.hpp"
 #include "grid/p4est_session.hpp"
 #include "grid/partition.hpp"
 
@@ -44,27 +45,14 @@ double Box<kD>::distance(const std::array<double, kD>& x) const {
 }
 
 template <>
-struct Partition<kD>::Impl {
-  p4est_connectivity_t* conn = nullptr;
+struct Partition<kD>::Impl : Brick {
   p4est_t* forest = nullptr;
   std::array<double, kD> lo{};
   double tree_size = 0;
-  std::array<int, kD> trees{};
   int level = 0;
-  std::vector<p4est_topidx_t> tree_at;  // the tree at brick position i + nx (j + ny k)
 
   ~Impl() {
     if (forest) p4est_destroy(forest);
-    if (conn) p4est_connectivity_destroy(conn);
-  }
-  std::array<double, 3> corner(p4est_topidx_t t, const p4est_quadrant_t* q) const {
-    std::array<double, 3> v{};
-#ifndef P4_TO_P8
-    p4est_qcoord_to_vertex(conn, t, q->x, q->y, v.data());
-#else
-    p4est_qcoord_to_vertex(conn, t, q->x, q->y, q->z, v.data());
-#endif
-    return v;
   }
   // The leaf's box; a leaf on the brick's outer face reaches to infinity through it.
   Box<kD> box(p4est_topidx_t t, const p4est_quadrant_t* q) const {
@@ -123,26 +111,10 @@ Partition<kD>::Partition(MPI_Comm comm, const std::array<double, kD>& lo, double
   MPI_Comm_size(comm, &ranks_);
   impl_->lo = lo;
   impl_->tree_size = tree_size;
-  impl_->trees = trees;
   impl_->level = level;
   leaf_size_ = std::ldexp(tree_size, -level);
-#ifndef P4_TO_P8
-  impl_->conn = p4est_connectivity_new_brick(trees[0], trees[1], 0, 0);
-#else
-  impl_->conn = p8est_connectivity_new_brick(trees[0], trees[1], trees[2], 0, 0, 0);
-#endif
+  impl_->build(trees);
   impl_->forest = p4est_new_ext(comm, impl_->conn, 0, level, 1, sizeof(int), nullptr, nullptr);
-  std::size_t cells = 1;
-  for (int t : trees) cells *= static_cast<std::size_t>(t);
-  impl_->tree_at.assign(cells, -1);
-  p4est_quadrant_t origin;
-  std::memset(&origin, 0, sizeof origin);
-  for (p4est_topidx_t t = 0; t < impl_->conn->num_trees; ++t) {
-    const auto v = impl_->corner(t, &origin);
-    std::size_t index = 0;
-    for (int k = kD - 1; k >= 0; --k) index = index * static_cast<std::size_t>(trees[k]) + static_cast<std::size_t>(std::lround(v[k]));
-    impl_->tree_at[index] = t;
-  }
   refresh();
 }
 

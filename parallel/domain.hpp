@@ -85,22 +85,12 @@ class Domain final : public Decomposition<D> {
     present_ = present_fields(p);
     if (!whole) {
       send_to_owners(p);  // by the even first split, so that each rank weighs its leaves
-      std::vector<int> w(partition_->leaves().size(), 0);
-      for (std::size_t a = 0; a < p.n_real; ++a)
-        if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
-      partition_->repartition(w);
-      neighbours_ = partition_->neighbours();
-      index_mirrors();
+      split_by_weight(p);
       send_to_owners(p);
       stats_.migrated = 0;
       return;
     }
-    std::vector<int> w(partition_->leaves().size(), 0);
-    for (std::size_t a = 0; a < p.n_real; ++a)
-      if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
-    partition_->repartition(w);
-    neighbours_ = partition_->neighbours();
-    index_mirrors();
+    split_by_weight(p);  // each rank weighs its leaves, holding every particle
     std::vector<std::uint32_t> mine;
     for (std::uint32_t a = 0; a < p.n_real; ++a)
       if (partition_->owner(point(p.x[a])) == comm_.rank()) mine.push_back(a);
@@ -134,14 +124,8 @@ class Domain final : public Decomposition<D> {
     const bool wider = 2.0 * h_max * kReachMargin > reach_;
     if (wider) build(2.0 * h_max * kReachMargin * kReachGrowth);
     if (wider || imbalanced(p)) {
-      // Each rank weighs the leaves it owns: their particles first come to it.
-      send_to_owners(p);
-      std::vector<int> w(partition_->leaves().size(), 0);
-      for (std::size_t a = 0; a < p.n_real; ++a)
-        if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
-      partition_->repartition(w);
-      neighbours_ = partition_->neighbours();
-      index_mirrors();
+      send_to_owners(p);  // each rank weighs the leaves it owns: their particles first come to it
+      split_by_weight(p);
       ++stats_.repartitions;
     }
     send_to_owners(p);
@@ -241,6 +225,16 @@ class Domain final : public Decomposition<D> {
     for (int k = 0; k < D; ++k)
       trees[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / tree)));
     partition_ = std::make_unique<grid::Partition<D>>(comm_.get(), lo_, tree, trees, level);
+    neighbours_ = partition_->neighbours();
+    index_mirrors();
+  }
+
+  // A new split by the weight of the particles here in this rank's leaves. Collective.
+  void split_by_weight(const Set& p) {
+    std::vector<int> w(partition_->leaves().size(), 0);
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      if (long l = partition_->local_leaf(point(p.x[a])); l >= 0) w[static_cast<std::size_t>(l)] += weight(p, a);
+    partition_->repartition(w);
     neighbours_ = partition_->neighbours();
     index_mirrors();
   }
