@@ -51,8 +51,8 @@ Totals totals(const sph::ParticleSet<D>& p, const parallel::Comm& comm) {
   return {v[0], v[1], v[2], v[3]};
 }
 
-// A distributed run's setup step that only the first rank takes (the directory, the
-// resource check): its failure becomes every rank's, as the same kind of error, so that all
+// A distributed run's step that only the first rank takes (the run directory, writing a
+// checkpoint): its failure becomes every rank's, as the same kind of error, so that all
 // exit alike and none waits for the others.
 template <class F>
 void on_first_rank(const parallel::Comm& comm, F&& f) {

@@ -49,7 +49,6 @@ struct PeerFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-
 template <int D>
 class Simulation;
 
@@ -83,8 +82,8 @@ class Simulation {
  public:
   // `reaction`: the deck's reaction settings, applied when enabled and the scene has an
   // explosive to burn.
-  // `comm`: the ranks of a distributed run (2D and 3D), each of which built the same whole
-  // scene; each keeps its share.
+  // `comm`: the ranks of a distributed run (2D and 3D). The scene is the whole one or this
+  // rank's share of it (Scene::whole); either way each rank ends with the particles it owns.
   Simulation(Scene<D> scene, const sph::SphParams& prm, const StepSettings& settings,
              const ReactionConfig& reaction = {}, parallel::Comm comm = {},
              const ParallelSettings& par = {})
