@@ -20,7 +20,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -33,6 +35,7 @@
 #include "particles/halo.hpp"
 #include "particles/particle_set.hpp"
 #include "particles/rates.hpp"
+#include "src/io/run_directory.hpp"
 
 namespace ignis::parallel {
 
@@ -54,9 +57,10 @@ struct Decomposition : sph::Halo<D> {
   virtual void migrate(sph::ParticleSet<D>& p) = 0;
   virtual void stepped() = 0;
   virtual const DomainStats& stats() const = 0;
-  // Every rank's real particles on the first rank, in rank order (a checkpoint); an empty
-  // set elsewhere. Collective.
-  virtual sph::ParticleSet<D> gather(sph::ParticleSet<D>& p) const = 0;
+  // A checkpoint's particles: every rank's real particles in one file at `path`, in rank
+  // order (Domain::read_particles reads it back on any number of ranks). Collective;
+  // throws io::OutputError on every rank when one fails.
+  virtual void write_particles(const std::string& path, sph::ParticleSet<D>& p, std::uint64_t tag) const = 0;
 };
 
 template <int D>
@@ -133,26 +137,68 @@ class Domain final : public Decomposition<D> {
     ++stats_.migrations;
   }
 
-  sph::ParticleSet<D> gather(Set& p) const override {
+  // The file: a header, then the records (record_bytes each, the fields of `present`),
+  // every rank's at its offset in rank order, written with MPI-IO.
+  struct FileHeader {
+    char magic[8] = {'i', 'g', 'n', 'i', 's', 'P', '1', '\n'};
+    std::uint64_t tag = 0, count = 0, bytes = 0, present = 0;
+  };
+
+  void write_particles(const std::string& path, Set& p, std::uint64_t tag) const override {
     std::vector<std::uint32_t> all(p.n_real);
     for (std::uint32_t a = 0; a < p.n_real; ++a) all[a] = a;
     std::vector<std::byte> mine;
     pack(p, all, mine);
-    const int ranks = comm_.size();
-    int n = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(ranks)), at(static_cast<std::size_t>(ranks) + 1, 0);
-    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_.get());
-    for (int r = 0; r < ranks; ++r) at[r + 1] = at[r] + counts[r];
-    std::vector<std::byte> in(comm_.root() ? static_cast<std::size_t>(at[ranks]) : 0);
-    MPI_Gatherv(mine.data(), n, MPI_BYTE, in.data(), counts.data(), at.data(), MPI_BYTE, 0, comm_.get());
-    Set whole = sph::subset(p, {});
-    if (!comm_.root()) return whole;
-    const std::size_t count = in.size() / bytes_per_particle(p);
-    resize_present(whole, count);
-    unpack(whole, in, 0);
-    whole.n_real = count;
-    whole.next_id = p.next_id;
-    return whole;
+    std::uint64_t n = p.n_real, before = 0, total = 0;
+    MPI_Exscan(&n, &before, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
+    if (comm_.root()) before = 0;
+    MPI_Allreduce(&n, &total, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
+    const std::string tmp = path + ".tmp";
+    MPI_File f;
+    bool failed = MPI_File_open(comm_.get(), tmp.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &f) != MPI_SUCCESS;
+    if (comm_.any(failed)) throw io::OutputError("cannot create " + tmp);
+    FileHeader h;
+    h.tag = tag, h.count = total, h.bytes = bytes_per_particle(p), h.present = present_;
+    if (comm_.root()) failed = MPI_File_write_at(f, 0, &h, sizeof h, MPI_BYTE, MPI_STATUS_IGNORE) != MPI_SUCCESS;
+    // In pieces of at most 1 GiB (an MPI count is an int).
+    const MPI_Offset at = static_cast<MPI_Offset>(sizeof h + before * h.bytes);
+    for (std::size_t done = 0; done < mine.size() && !failed;) {
+      const std::size_t piece = std::min<std::size_t>(mine.size() - done, std::size_t{1} << 30);
+      failed = MPI_File_write_at(f, at + static_cast<MPI_Offset>(done), mine.data() + done, static_cast<int>(piece),
+                                 MPI_BYTE, MPI_STATUS_IGNORE) != MPI_SUCCESS;
+      done += piece;
+    }
+    failed = MPI_File_sync(f) != MPI_SUCCESS || failed;
+    failed = MPI_File_close(&f) != MPI_SUCCESS || failed;
+    if (comm_.any(failed)) throw io::OutputError("cannot write " + tmp);
+    if (comm_.root()) failed = std::rename(tmp.c_str(), path.c_str()) != 0;
+    if (comm_.any(failed)) throw io::OutputError("cannot rename " + tmp + " to " + path);
+  }
+
+  // This rank's share of the particles of a file of write_particles (a contiguous slice;
+  // all of them on one process, which needs no MPI), with the fields of `like`. Throws
+  // io::OutputError when the file is missing, of another checkpoint (tag) or of other fields.
+  static Set read_particles(const Comm& comm, const std::string& path, const Set& like, std::uint64_t tag) {
+    std::ifstream in(path, std::ios::binary);
+    FileHeader h, expected;
+    if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, expected.magic, 8) != 0)
+      throw io::OutputError("--restart: cannot read the checkpoint's particles " + path);
+    if (h.tag != tag)
+      throw io::OutputError("--restart: " + path + " is of another checkpoint (the run was killed while writing it)");
+    Set p = sph::subset(like, {});
+    if (record_bytes(h.present, p, Scope::whole) != h.bytes)
+      throw io::OutputError("--restart: " + path + " holds other fields than this deck's run");
+    const std::uint64_t first = h.count * static_cast<std::uint64_t>(comm.rank()) / static_cast<std::uint64_t>(comm.size());
+    const std::uint64_t last = h.count * static_cast<std::uint64_t>(comm.rank() + 1) / static_cast<std::uint64_t>(comm.size());
+    std::vector<std::byte> records((last - first) * h.bytes);
+    in.seekg(static_cast<std::streamoff>(sizeof h + first * h.bytes));
+    if (!in.read(reinterpret_cast<char*>(records.data()), static_cast<std::streamsize>(records.size())))
+      throw io::OutputError("--restart: " + path + " is cut short");
+    resize_fields(h.present, p, last - first);
+    unpack_fields(h.present, p, records.data(), last - first, 0, Scope::whole);
+    p.n_real = last - first;
+    p.next_id = like.next_id;
+    return p;
   }
 
   // --- the halo (particles/halo.hpp) ---
@@ -357,27 +403,46 @@ class Domain final : public Decomposition<D> {
   // checkpoint), all but its recorded state when it is a halo copy (only a particle's own
   // rank re-evaluates at it): 112 of its 290 bytes in 2D.
   enum class Scope { whole, halo };
+  // The fields of mask `present` (a bit per field of the registry, in its order).
   template <class F>
-  void each_present(Set& p, F&& f, Scope scope = Scope::whole) const {
+  static void each_field_of(std::uint64_t present, Set& p, F&& f, Scope scope) {
     int i = 0;
     sph::for_each_field(p, [&](const auto&, auto& a) {
       using T = typename std::remove_reference_t<decltype(a)>::value_type;
       const bool recorded = std::is_same_v<T, sph::EvaluatedState<D>>;
-      if (present_ >> i & 1 && !(scope == Scope::halo && recorded)) f(a);
+      if (present >> i & 1 && !(scope == Scope::halo && recorded)) f(a);
       ++i;
     });
   }
-  std::size_t bytes_per_particle(Set& p, Scope scope = Scope::whole) const {
+  static std::size_t record_bytes(std::uint64_t present, Set& p, Scope scope) {
     std::size_t b = 0;
-    each_present(p, [&](auto& a) { b += sizeof(a[0]); }, scope);
+    each_field_of(present, p, [&](auto& a) { b += sizeof(a[0]); }, scope);
     return b;
   }
-  void resize_present(Set& p, std::size_t n) const {
-    each_present(p, [&](auto& a) {
+  static void resize_fields(std::uint64_t present, Set& p, std::size_t n) {
+    each_field_of(present, p, [&](auto& a) {
       using T = typename std::remove_reference_t<decltype(a)>::value_type;
       a.resize(n, sph::zero_value<T>());
-    });
+    }, Scope::whole);
   }
+  static void unpack_fields(std::uint64_t present, Set& p, const std::byte* in, std::size_t count,
+                            std::size_t first, Scope scope) {
+    const std::size_t bytes = record_bytes(present, p, scope);
+    std::size_t offset = 0;
+    each_field_of(present, p, [&](auto& a) {
+      const std::size_t s = sizeof(a[0]);
+      for (std::size_t j = 0; j < count; ++j) std::memcpy(static_cast<void*>(&a[first + j]), in + j * bytes + offset, s);
+      offset += s;
+    }, scope);
+  }
+  template <class F>
+  void each_present(Set& p, F&& f, Scope scope = Scope::whole) const {
+    each_field_of(present_, p, f, scope);
+  }
+  std::size_t bytes_per_particle(Set& p, Scope scope = Scope::whole) const {
+    return record_bytes(present_, p, scope);
+  }
+  void resize_present(Set& p, std::size_t n) const { resize_fields(present_, p, n); }
   void pack(Set& p, const std::vector<std::uint32_t>& which, std::vector<std::byte>& out,
             Scope scope = Scope::whole) const {
     const std::size_t bytes = bytes_per_particle(p, scope);
@@ -390,13 +455,7 @@ class Domain final : public Decomposition<D> {
     }, scope);
   }
   void unpack(Set& p, const std::vector<std::byte>& in, std::size_t first, Scope scope = Scope::whole) const {
-    const std::size_t bytes = bytes_per_particle(p, scope), count = in.size() / bytes;
-    std::size_t offset = 0;
-    each_present(p, [&](auto& a) {
-      const std::size_t s = sizeof(a[0]);
-      for (std::size_t j = 0; j < count; ++j) std::memcpy(static_cast<void*>(&a[first + j]), in.data() + j * bytes + offset, s);
-      offset += s;
-    }, scope);
+    unpack_fields(present_, p, in.data(), in.size() / bytes_per_particle(p, scope), first, scope);
   }
   void send_state(Set& p, const Plan& pl) {
     const std::size_t bytes = bytes_per_particle(p, Scope::halo);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdlib>
+#include <filesystem>
 #include <cmath>
 #include <map>
 #include <set>
@@ -19,6 +20,7 @@
 #include "src/diagnostics/gauges.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/archive.hpp"
+#include "tests/test_support.hpp"
 #include "src/scene/make_scene.hpp"
 
 namespace ignis {
@@ -301,7 +303,13 @@ TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
   };
   Simulation<2> a = make(world());
   a.run_until(0.5 * cfg.t_end);
-  a.gather_for_checkpoint();
+  std::string dir;
+  if (world().root()) {
+    dir = test::fresh_dir("distributed_restart");
+    std::filesystem::create_directories(dir);
+  }
+  dir = world().broadcast(dir, 0);
+  a.write_checkpoint_particles(dir);  // a serial run writes none: its archive holds them
   io::Archive saved = io::Archive::saving();
   if (world().root()) a.archive(saved);
   const std::string bytes = world().broadcast(saved.bytes(), 0);
@@ -309,6 +317,7 @@ TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
   const auto expected = state_by_id(a);
   for (parallel::Comm c : {world(), parallel::Comm{}}) {
     Simulation<2> b = make(c);
+    b.set_checkpoint_directory(dir);
     io::Archive load = io::Archive::loading(bytes);
     b.archive(load);
     EXPECT_EQ(b.time(), 0.5 * cfg.t_end);

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <csignal>
+#include <filesystem>
 #include <functional>
 
 #include "src/deck/config.hpp"
@@ -241,19 +242,28 @@ struct CheckpointObserver : Observer<D> {
   CheckpointObserver(RunState<D>& st, std::string file, std::string echo, double interval)
       : state(st), path(std::move(file)), deck_echo(std::move(echo)), interval_s(interval) {}
 
-  // In a distributed run the first rank's clock decides, every rank gathers its particles
-  // to it, and it writes the file (its failure is every rank's).
+  // In a distributed run the first rank's clock decides, every rank writes its particles
+  // into one file (MPI-IO), and the first writes the rest (its failure is every rank's).
   void stepped(const Simulation<D>& s) override {
     const bool due = interval_s > 0 && state.wall() - last_s >= interval_s;
     if (s.comm().distributed() ? s.comm().any(s.comm().root() && due) : due) save();
   }
   void save() {
     const auto& comm = state.sim.comm();
-    state.sim.gather_for_checkpoint();
-    on_first_rank(comm, [this] {
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    const std::string before = state.sim.checkpoint_particles();
+    state.sim.write_checkpoint_particles(dir);
+    on_first_rank(comm, [&] {
       write_checkpoint(path, D, deck_echo, [this](io::Archive& a) { state.archive(a); });
+      // The checkpoint names its particles' file now: the one before goes.
+      if (!before.empty() && before != state.sim.checkpoint_particles()) std::remove((dir + "/" + before).c_str());
     });
     last_s = state.wall();
+  }
+  // A finished run keeps no checkpoint.
+  void discard(const io::RunDirectory& dir) const {
+    dir.remove(kCheckpointFile);
+    if (!state.sim.checkpoint_particles().empty()) dir.remove(state.sim.checkpoint_particles());
   }
 };
 
@@ -351,6 +361,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   const std::string echo = io::deck_echo(deck).dump();
   CheckpointObserver<D> checkpoint(state, dir.file(kCheckpointFile), echo, cfg.checkpoint_interval_s);
   if (opt.restart) {
+    sim.set_checkpoint_directory(out_dir);
     read_checkpoint(dir.file(kCheckpointFile), D, echo, [&state](io::Archive& a) { state.archive(a); });
     dir.remove("summary.json");  // the stopped run's, until this one writes its own
     dir.log(fmt::format("ignis run {} --restart {}: continued from the checkpoint at t = {:.6g} us, "
@@ -485,7 +496,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
     fail(fmt::format("output failed at the end: {}", e.what()));
     outcome.exit = fmt::format("{}; no summary.json: {}", outcome.exit, e.what());
   }
-  if (outcome.exit_code == 0) dir.remove(kCheckpointFile);  // the run is complete
+  if (outcome.exit_code == 0) checkpoint.discard(dir);  // the run is complete
   dir.log_quietly(fmt::format("done: {} steps, {:.2f} s wall, exit {}\n{}", outcome.steps,
                               outcome.wall_s, outcome.exit, outcome.report));
   return outcome;

@@ -194,20 +194,21 @@ class Simulation {
   // The run's state (a checkpoint): the particles, what the last step hands the next, the
   // clock and the burn's history. Loaded into a simulation built from the same deck, it
   // continues the run bit for bit. The materials, boundaries and settings are the deck's.
-  // A distributed run's checkpoint holds every rank's particles (gather_for_checkpoint, on
-  // the first rank) and no workspace: it loads on any number of ranks, which split the set
-  // and evaluate the rates anew at its recorded state (reorder_and_evaluate), so the
-  // continued run is the uninterrupted one to round-off. A serial checkpoint loads so on
-  // several ranks too.
+  // A distributed run's checkpoint holds no particles and no workspace: its particles are
+  // in a file of their own, which every rank writes together (write_checkpoint_particles)
+  // and each reads its share of on any number of ranks (set_checkpoint_directory first);
+  // the ranks split them and evaluate the rates anew at their recorded state
+  // (reorder_and_evaluate), so the continued run is the uninterrupted one to round-off. A
+  // serial checkpoint loads so on several ranks too.
   void archive(io::Archive& a) {
-    bool whole = a.is_loading() ? false : domain_ != nullptr;
-    a & whole;
+    bool apart = a.is_loading() ? false : domain_ != nullptr;  // the particles in their file
+    a & apart;
     sph::ParticleSet<D> loaded;
     sph::StepWorkspace<D> workspace;
-    if (!a.is_loading() && whole) a & gathered_ & workspace;
+    std::uint64_t tag = steps_;
+    if (apart) a & particles_file_ & tag;
     else if (!a.is_loading()) a & scene_.particles & work_;
     else a & loaded & workspace;
-    gathered_ = {};
     a & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_max_ & steps_;
     bool burning = reaction_.has_value();
     a & burning;
@@ -217,26 +218,39 @@ class Simulation {
     for (auto& s : stages_) s->archive(a);
     if (!a.is_loading()) return;
     started_ = true;
-    scene_.particles = std::move(loaded);
     const bool split = comm_.distributed() || par_.decompose_one_rank;
-    if (!whole && !split) {
+    if (!apart && !split) {
+      scene_.particles = std::move(loaded);
       work_ = std::move(workspace);
       n_total_ = scene_.particles.n_real;
       return;
     }
+    if (apart) {
+      if constexpr (D > 1)
+        loaded = parallel::Domain<D>::read_particles(comm_, checkpoint_dir_ + "/" + particles_file_,
+                                                     scene_.particles, tag);
+    }
+    scene_.whole = !apart || !comm_.distributed();  // a share each, or every particle
+    scene_.particles = std::move(loaded);
     domain_.reset();
     work_ = sph::StepWorkspace<D>{};
-    scene_.whole = true;  // every rank read every particle
     if (split) distribute();
     n_total_ = count_all();
     sph::reorder_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive(),
                               [](sph::ParticleSet<D>&) {});
     settle_failures();
   }
-  // Before a distributed run's checkpoint: every rank's particles to the first. Collective.
-  void gather_for_checkpoint() {
-    if (domain_) gathered_ = domain_->gather(scene_.particles);
+  // Before a distributed run's checkpoint: every rank's particles into one file in `dir`,
+  // named for this step (the checkpoint then names it). Collective.
+  void write_checkpoint_particles(const std::string& dir) {
+    if (!domain_) return;
+    particles_file_ = fmt::format("checkpoint-{}.particles", steps_);
+    domain_->write_particles(dir + "/" + particles_file_, scene_.particles, static_cast<std::uint64_t>(steps_));
   }
+  // Where a checkpoint to be loaded keeps its particles (a distributed run's).
+  void set_checkpoint_directory(std::string dir) { checkpoint_dir_ = std::move(dir); }
+  // The file of the last checkpoint's particles ("": none, or a serial run's).
+  const std::string& checkpoint_particles() const { return particles_file_; }
 
   // Every observer finishes, also when one fails (a full disk): the first failure is
   // rethrown after the others had their turn.
@@ -389,7 +403,7 @@ class Simulation {
   ParallelSettings par_;
   std::unique_ptr<parallel::Decomposition<D>> domain_;
   std::exception_ptr failure_;
-  sph::ParticleSet<D> gathered_;  // a distributed checkpoint's particles (first rank)
+  std::string particles_file_, checkpoint_dir_ = ".";  // a distributed checkpoint's particles
   sph::StepWorkspace<D> work_;
   std::optional<Reaction> reaction_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;
