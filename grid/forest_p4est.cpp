@@ -93,7 +93,7 @@ void collect_face(p4est_iter_face_info_t* info, void* user) {
 }  // namespace
 
 template <>
-struct Forest<kD>::Impl : Brick {
+struct Forest<kD>::Impl : detail::Brick<kD> {
   p4est_t* forest = nullptr;
   std::array<double, kD> lo{};
   double tree_size = 0;

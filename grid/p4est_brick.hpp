@@ -7,10 +7,13 @@
 #include <cstring>
 #include <vector>
 
-namespace ignis::grid {
-namespace {
+namespace ignis::grid::detail {
 
+// A template of the dimension (not an anonymous type): a forest's Impl derives from it, and
+// each dimension's translation units define it alike.
+template <int Dim>
 struct Brick {
+  static_assert(Dim == P4EST_DIM);
   p4est_connectivity_t* conn = nullptr;
   std::array<int, P4EST_DIM> trees{};
   std::vector<p4est_topidx_t> tree_at;  // the tree at brick position i + nx (j + ny k)
@@ -55,5 +58,4 @@ struct Brick {
   }
 };
 
-}  // namespace
-}  // namespace ignis::grid
+}  // namespace ignis::grid::detail

@@ -35,9 +35,8 @@ class Partition {
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   double leaf_size() const { return leaf_size_; }
-  // This rank's leaves, in curve order, and the number of leaves of all ranks.
+  // This rank's leaves, in curve order.
   const std::vector<Box<D>>& leaves() const { return leaves_; }
-  std::uint64_t global_leaves() const;
 
   // The rank that owns x.
   int owner(const std::array<double, D>& x) const;

@@ -45,7 +45,7 @@ double Box<kD>::distance(const std::array<double, kD>& x) const {
 }
 
 template <>
-struct Partition<kD>::Impl : Brick {
+struct Partition<kD>::Impl : detail::Brick<kD> {
   p4est_t* forest = nullptr;
   std::array<double, kD> lo{};
   double tree_size = 0;
@@ -135,11 +135,6 @@ void Partition<kD>::refresh() {
       leaves_[static_cast<std::size_t>(tree->quadrants_offset) + i] =
           impl_->box(t, p4est_quadrant_array_index(&tree->quadrants, i));
   }
-}
-
-template <>
-std::uint64_t Partition<kD>::global_leaves() const {
-  return static_cast<std::uint64_t>(impl_->forest->global_num_quadrants);
 }
 
 template <>

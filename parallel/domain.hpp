@@ -41,7 +41,7 @@ namespace ignis::parallel {
 
 // What the decomposition did, for the summary and the scaling figures.
 struct DomainStats {
-  long migrations = 0, repartitions = 0, fills = 0, exchanges = 0;
+  long migrations = 0, repartitions = 0, fills = 0;
   double bytes_sent = 0;        // by this rank, over the run
   double halo_particles = 0;    // summed over fills
   double migrated = 0;          // particles sent at migrations
@@ -80,8 +80,6 @@ class Domain final : public Decomposition<D> {
 
   const grid::Partition<D>& partition() const { return *partition_; }
   const DomainStats& stats() const override { return stats_; }
-  double reach() const { return reach_; }
-  double skin() const { return skin_; }
 
   // The scene, which every rank built whole (or its share of it: SceneShare), split by
   // weight: each rank keeps or receives what it owns. Collective.
@@ -382,7 +380,6 @@ class Domain final : public Decomposition<D> {
       }
     }
     MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
-    ++stats_.exchanges;
   }
 
   // --- a particle's state as bytes: every field the run has, in the registry's order ---

@@ -90,7 +90,6 @@ struct ParticleSet {
   std::size_t size() const { return x.size(); }
   std::size_t n_ghost() const { return x.size() - n_real; }
   std::size_t n_sources() const { return n_real + n_halo; }
-  bool is_halo(std::size_t a) const { return a >= n_real && a < n_real + n_halo; }
   bool has_strength() const { return !S.empty(); }
   bool is_held(std::size_t a) const { return !held.empty() && held[a] != 0; }
 
