@@ -63,6 +63,13 @@ struct Decomposition : sph::Halo<D> {
   virtual void write_particles(const std::string& path, sph::ParticleSet<D>& p, std::uint64_t tag) const = 0;
 };
 
+// What a particle weighs in the split, relative to one that moves and does not burn: the
+// share of a step's work it costs (bench/RESULTS.md, "Weights by cost").
+struct Weights {
+  double at_rest = 0.4;  // still at rest, so that its rates are skipped (sph.skip_rest)
+  double burning = 2.0;  // 0 < F < 1: its mixture state and I&G sub-steps besides
+};
+
 template <int D>
 class Domain final : public Decomposition<D> {
  public:
@@ -73,8 +80,9 @@ class Domain final : public Decomposition<D> {
   // nearest boundary leaf); `reach`: the kernel's largest support over the run so far.
   // `imbalance`: a migration repartitions when the heaviest rank's weight exceeds the mean
   // by more than this fraction. Collective.
-  Domain(Comm comm, const Point& lo, const Point& hi, double reach, double imbalance)
-      : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance) {
+  Domain(Comm comm, const Point& lo, const Point& hi, double reach, double imbalance,
+         const Weights& weights = {})
+      : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance), weights_(weights) {
     build(reach);
   }
 
@@ -251,9 +259,14 @@ class Domain final : public Decomposition<D> {
     for (int k = 0; k < D; ++k) q[k] = x[k];
     return q;
   }
-  // A particle that burns costs more than one that does not (its I&G sub-steps).
-  static int weight(const Set& p, std::size_t a) {
-    return 1 + (!p.F.empty() && p.F[a] > 0.0 && p.F[a] < 1.0 ? 1 : 0);
+  // A particle's share of a step's work, in hundredths (p4est weighs leaves in integers).
+  // At rest means v = 0 exactly: the rest region skips such a particle's rates unless a
+  // moving one is within reach, a layer a few h thick.
+  int weight(const Set& p, std::size_t a) const {
+    double w = 1.0;
+    if (!p.F.empty() && p.F[a] > 0.0 && p.F[a] < 1.0) w = weights_.burning;
+    else if (p.v[a] == sph::Vec<D>::Zero()) w = weights_.at_rest;
+    return static_cast<int>(std::lround(100.0 * w));
   }
 
   void build(double reach) {
@@ -503,6 +516,7 @@ class Domain final : public Decomposition<D> {
   Comm comm_;
   Point lo_, hi_;
   double imbalance_, reach_ = 0, skin_ = 0;
+  Weights weights_;
   std::unique_ptr<grid::Partition<D>> partition_;
   std::vector<typename grid::Partition<D>::Neighbour> neighbours_;
   std::vector<std::vector<Adjacent>> adjacent_;

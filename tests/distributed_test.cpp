@@ -143,6 +143,39 @@ TEST(Partition, BalancesTheParticlesPerLeaf) {
   EXPECT_LE(c.max(mine) - mean, heaviest_leaf) << "leaf " << leaf;
 }
 
+// The split weighs cost, not count: on a uniform lattice whose lower half burns, whose
+// next quarter moves and whose top quarter is at rest, every rank carries the mean weight to
+// within the heaviest leaf's (its particles all burning, weight 2 each). On two ranks the
+// counts then differ by the weights: the weight is 1800 x 2 + 900 + 900 x 0.4 = 4860, 2430
+// a rank; the lower rank holds 1215 burning particles, the upper one the other 585, the
+// moving and the resting ones, 2385 particles (1.33 x the mean). Split by count, no rank
+// would hold more than the mean and one leaf (64), 1.04 x the mean.
+TEST(Partition, WeighsParticlesByTheirCost) {
+  const int n = 60;
+  const double dx = 0.01;
+  sph::ParticleSet<2> p = sheared_lattice(n, dx, 0.0);
+  p.F.assign(p.size(), 0.0);
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.x[a][1] < 0.3) p.F[a] = 0.5;
+    else if (p.x[a][1] < 0.45) p.v[a] = {0.1, 0.0};
+  }
+  auto weight = [&](std::size_t a) { return p.F[a] > 0 ? 2.0 : p.v[a][0] != 0 ? 1.0 : 0.4; };
+  parallel::Domain<2> d(world(), {0.0, 0.0}, {n * dx, n * dx}, 0.0315, 0.1, {0.4, 2.0});
+  d.distribute(p);
+  const auto c = world();
+  double mine = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) mine += weight(a);
+  const double mean = c.sum(mine) / c.size();
+  const double leaf = d.partition().leaf_size();
+  const double heaviest_leaf = 2.0 * std::pow(std::ceil(leaf / dx) + 1, 2);
+  EXPECT_EQ(c.sum(static_cast<double>(p.n_real)), n * n);
+  EXPECT_LE(c.max(mine) - mean, heaviest_leaf) << "leaf " << leaf;
+  if (c.size() == 2) {
+    EXPECT_GT(c.max(static_cast<double>(p.n_real)), 1.2 * n * n / 2.0)
+        << "the split should follow the weights, not the count";
+  }
+}
+
 // A flyer run over the ranks against the same run on one process (every rank runs it).
 template <int D>
 struct Outcome {

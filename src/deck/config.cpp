@@ -300,6 +300,8 @@ RunConfig make_config(const deck::Deck& d, bool distributed) {
   c.threads = static_cast<int>(d.integer("threads"));
   c.parallel.imbalance = d.number("parallel.imbalance");
   c.parallel.migrate_every = d.integer("parallel.migrate_every");
+  c.parallel.weight_at_rest = d.number("parallel.weight_at_rest");
+  c.parallel.weight_burning = d.number("parallel.weight_burning");
   c.sph.tensile.enabled = d.boolean("sph.tensile_correction");
   c.sph.tensile.epsilon = d.number("sph.tensile_epsilon");
   c.sph.tensile.exponent = d.number("sph.tensile_exponent");

@@ -76,6 +76,8 @@ inline bool is_gas_scene(const std::string& kind) { return kind.rfind("flyer", 0
 struct ParallelSettings {
   double imbalance = 0.1;     // repartition when the heaviest rank exceeds the mean by this
   long migrate_every = 100;   // steps between migrations at most (they also reorder)
+  double weight_at_rest = 0.4;  // a particle's weight in the split, against 1 moving
+  double weight_burning = 2.0;
   bool decompose_one_rank = false;  // the decomposition's path on one rank too (tests)
 };
 

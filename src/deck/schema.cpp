@@ -37,7 +37,14 @@ std::vector<KeySpec> make_schema() {
   s.push_back(integer("threads", 1, 1, 1024, "OpenMP threads for the particle and pair loops"));
   s.push_back(num("parallel.imbalance", 0.1, 0, 10,
                   "a distributed run (mpirun/srun, 2D and 3D) repartitions when its heaviest rank "
-                  "carries more than 1 + this times the mean weight (a particle 1, a burning one 2)"));
+                  "carries more than 1 + this times the mean weight (parallel.weight_*)"));
+  s.push_back(num("parallel.weight_at_rest", 0.4, 0, 100,
+                  "what a particle still at rest weighs in a distributed run's split, against 1 "
+                  "for a moving one: the share of a step's work it costs while sph.skip_rest "
+                  "skips its rates (measured 0.34-0.43; 1 when sph.skip_rest = false)", true));
+  s.push_back(num("parallel.weight_burning", 2.0, 0, 100,
+                  "what a burning particle (0 < F < 1) weighs in a distributed run's split, "
+                  "against 1 for a moving inert one: its mixture state and I&G sub-steps (measured 2.2)", true));
   s.push_back(integer("parallel.migrate_every", 100, 1, 1000000,
                       "a distributed run hands particles to their owners at most this many steps "
                       "apart (sooner when one would stray past the halo's skin)"));

@@ -357,7 +357,8 @@ class Simulation {
         hi[k] = up[k];
       }
       h_max = -down[D];
-      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance);
+      const parallel::Weights weights{prm_.skip_rest ? par_.weight_at_rest : 1.0, par_.weight_burning};
+      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance, weights);
       d->distribute(p, whole);
       work_.halo = d.get();
       work_.sort_interval = 0;  // the migrations reorder
