@@ -46,6 +46,10 @@ class Partition {
   // New split with these weights per local leaf (each >= 0; collective). Leaves with no
   // weight cost nothing, so every rank gets about the same total weight.
   void repartition(const std::vector<int>& weights);
+  // The split as leaves per rank, in rank order (for a checkpoint), and a split made so
+  // again (collective; the same brick and level on as many ranks).
+  std::vector<long> split() const;
+  void split_as(const std::vector<long>& leaves_per_rank);
 
   // The ranks next to this one: its leaves in their ghost layer (mirrors, local indices)
   // and their leaves in this rank's (boxes). Collective.

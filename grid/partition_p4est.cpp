@@ -1,10 +1,12 @@
 // The partition on p4est (and, through p4est_to_p8est.h, on p8est: partition_p8est.cpp).
 #ifndef P4_TO_P8
+#include <p4est_algorithms.h>
 #include <p4est_bits.h>
 #include <p4est_communication.h>
 #include <p4est_extended.h>
 #include <p4est_ghost.h>
 #else
+#include <p8est_algorithms.h>
 #include <p8est_bits.h>
 #include <p8est_communication.h>
 #include <p8est_extended.h>
@@ -177,6 +179,30 @@ void Partition<kD>::repartition(const std::vector<int>& weights) {
   long global = 0;
   MPI_Allreduce(&total, &global, 1, MPI_LONG, MPI_SUM, p->mpicomm);
   p4est_partition_ext(p, 0, global > 0 ? leaf_weight : nullptr);
+  refresh();
+}
+
+template <>
+std::vector<long> Partition<kD>::split() const {
+  const p4est_t* p = impl_->forest;
+  std::vector<long> n(static_cast<std::size_t>(ranks_));
+  for (int r = 0; r < ranks_; ++r)
+    n[static_cast<std::size_t>(r)] = static_cast<long>(p->global_first_quadrant[r + 1] - p->global_first_quadrant[r]);
+  return n;
+}
+
+template <>
+void Partition<kD>::split_as(const std::vector<long>& leaves_per_rank) {
+  p4est_t* p = impl_->forest;
+  long total = 0;
+  for (long n : leaves_per_rank) total += n;
+  if (leaves_per_rank.size() != static_cast<std::size_t>(ranks_) || total != static_cast<long>(p->global_num_quadrants) ||
+      std::any_of(leaves_per_rank.begin(), leaves_per_rank.end(), [](long n) { return n < 0; }))
+    throw std::invalid_argument("grid::Partition::split_as: a split of " + std::to_string(total) + " leaves over " +
+                                std::to_string(leaves_per_rank.size()) + " ranks for a forest of " +
+                                std::to_string(p->global_num_quadrants) + " over " + std::to_string(ranks_));
+  std::vector<p4est_locidx_t> given(leaves_per_rank.begin(), leaves_per_rank.end());
+  p4est_partition_given(p, given.data());
   refresh();
 }
 

@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -35,6 +36,7 @@
 #include "particles/halo.hpp"
 #include "particles/particle_set.hpp"
 #include "particles/rates.hpp"
+#include "src/io/archive.hpp"
 #include "src/io/run_directory.hpp"
 
 namespace ignis::parallel {
@@ -58,9 +60,15 @@ struct Decomposition : sph::Halo<D> {
   virtual void stepped() = 0;
   virtual const DomainStats& stats() const = 0;
   // A checkpoint's particles: every rank's real particles in one file at `path`, in rank
-  // order (Domain::read_particles reads it back on any number of ranks). Collective;
-  // throws io::OutputError on every rank when one fails.
-  virtual void write_particles(const std::string& path, sph::ParticleSet<D>& p, std::uint64_t tag) const = 0;
+  // order (Domain::read_particles reads it back on any number of ranks), and after them
+  // each rank's `state`, the bytes that restore it exactly on as many ranks
+  // (Domain::read_rank_state). Collective; throws io::OutputError on every rank when one
+  // fails.
+  virtual void write_particles(const std::string& path, sph::ParticleSet<D>& p, std::uint64_t tag,
+                               const std::string& state) const = 0;
+  // The decomposition as it stands (the split, the halo's last two plans, the counters),
+  // for a checkpoint; Domain's constructor from an archive restores it on as many ranks.
+  virtual void archive(io::Archive& a) = 0;
 };
 
 // What a particle weighs in the split, relative to one that moves and does not burn: the
@@ -84,6 +92,12 @@ class Domain final : public Decomposition<D> {
          const Weights& weights = {})
       : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance), weights_(weights) {
     build(reach);
+  }
+
+  // The decomposition of a checkpoint (archive()) on as many ranks as wrote it. Collective.
+  Domain(Comm comm, io::Archive& a, double imbalance, const Weights& weights)
+      : comm_(comm), imbalance_(imbalance), weights_(weights) {
+    archive(a);
   }
 
   const grid::Partition<D>& partition() const { return *partition_; }
@@ -144,36 +158,37 @@ class Domain final : public Decomposition<D> {
   }
 
   // The file: a header, then the records (record_bytes each, the fields of `present`),
-  // every rank's at its offset in rank order, written with MPI-IO.
+  // every rank's at its offset in rank order; then, from `states_at`, a table of ranks + 1
+  // offsets and the ranks' states at them. Written with MPI-IO.
   struct FileHeader {
-    char magic[8] = {'i', 'g', 'n', 'i', 's', 'P', '1', '\n'};
-    std::uint64_t tag = 0, count = 0, bytes = 0, present = 0;
+    char magic[8] = {'i', 'g', 'n', 'i', 's', 'P', '2', '\n'};
+    std::uint64_t tag = 0, count = 0, bytes = 0, present = 0, ranks = 0, states_at = 0;
   };
 
-  void write_particles(const std::string& path, Set& p, std::uint64_t tag) const override {
+  void write_particles(const std::string& path, Set& p, std::uint64_t tag, const std::string& state) const override {
     std::vector<std::uint32_t> all(p.n_real);
     for (std::uint32_t a = 0; a < p.n_real; ++a) all[a] = a;
     std::vector<std::byte> mine;
     pack(p, all, mine);
-    std::uint64_t n = p.n_real, before = 0, total = 0;
-    MPI_Exscan(&n, &before, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
-    if (comm_.root()) before = 0;
-    MPI_Allreduce(&n, &total, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
+    const std::uint64_t before = exclusive_sum(p.n_real), total = comm_.sum(std::uint64_t{p.n_real});
+    FileHeader h;
+    h.tag = tag, h.count = total, h.bytes = bytes_per_particle(p), h.present = present_;
+    h.ranks = static_cast<std::uint64_t>(comm_.size()), h.states_at = sizeof h + total * h.bytes;
+    // The table: every rank's state size, on the first rank.
+    const std::uint64_t state_bytes = state.size(), state_before = exclusive_sum(state_bytes);
+    std::vector<std::uint64_t> table(h.ranks + 1, 0);
+    MPI_Gather(&state_bytes, 1, MPI_UINT64_T, table.data() + 1, 1, MPI_UINT64_T, 0, comm_.get());
+    for (std::size_t r = 1; r < table.size(); ++r) table[r] += table[r - 1];
+    const MPI_Offset states = static_cast<MPI_Offset>(h.states_at + table.size() * sizeof(std::uint64_t));
     const std::string tmp = path + ".tmp";
     MPI_File f;
     bool failed = MPI_File_open(comm_.get(), tmp.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &f) != MPI_SUCCESS;
     if (comm_.any(failed)) throw io::OutputError("cannot create " + tmp);
-    FileHeader h;
-    h.tag = tag, h.count = total, h.bytes = bytes_per_particle(p), h.present = present_;
-    if (comm_.root()) failed = MPI_File_write_at(f, 0, &h, sizeof h, MPI_BYTE, MPI_STATUS_IGNORE) != MPI_SUCCESS;
-    // In pieces of at most 1 GiB (an MPI count is an int).
-    const MPI_Offset at = static_cast<MPI_Offset>(sizeof h + before * h.bytes);
-    for (std::size_t done = 0; done < mine.size() && !failed;) {
-      const std::size_t piece = std::min<std::size_t>(mine.size() - done, std::size_t{1} << 30);
-      failed = MPI_File_write_at(f, at + static_cast<MPI_Offset>(done), mine.data() + done, static_cast<int>(piece),
-                                 MPI_BYTE, MPI_STATUS_IGNORE) != MPI_SUCCESS;
-      done += piece;
-    }
+    if (comm_.root())
+      failed = !write_at(f, 0, &h, sizeof h) ||
+               !write_at(f, static_cast<MPI_Offset>(h.states_at), table.data(), table.size() * sizeof(std::uint64_t));
+    failed = !write_at(f, static_cast<MPI_Offset>(sizeof h + before * h.bytes), mine.data(), mine.size()) || failed;
+    failed = !write_at(f, states + static_cast<MPI_Offset>(state_before), state.data(), state.size()) || failed;
     failed = MPI_File_sync(f) != MPI_SUCCESS || failed;
     failed = MPI_File_close(&f) != MPI_SUCCESS || failed;
     if (comm_.any(failed)) throw io::OutputError("cannot write " + tmp);
@@ -205,6 +220,44 @@ class Domain final : public Decomposition<D> {
     p.n_real = last - first;
     p.next_id = like.next_id;
     return p;
+  }
+
+  // This rank's state in a file of write_particles, when as many ranks wrote it as there
+  // are now (otherwise nothing: the particles then come from read_particles).
+  static std::optional<std::string> read_rank_state(const Comm& comm, const std::string& path, std::uint64_t tag) {
+    std::ifstream in(path, std::ios::binary);
+    FileHeader h, expected;
+    if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, expected.magic, 8) != 0)
+      throw io::OutputError("--restart: cannot read the checkpoint's particles " + path);
+    if (h.tag != tag)
+      throw io::OutputError("--restart: " + path + " is of another checkpoint (the run was killed while writing it)");
+    if (h.ranks != static_cast<std::uint64_t>(comm.size())) return std::nullopt;
+    std::uint64_t span[2];
+    in.seekg(static_cast<std::streamoff>(h.states_at + static_cast<std::uint64_t>(comm.rank()) * sizeof(std::uint64_t)));
+    std::string state;
+    if (in.read(reinterpret_cast<char*>(span), sizeof span) && span[1] >= span[0]) {
+      state.resize(span[1] - span[0]);
+      in.seekg(static_cast<std::streamoff>(h.states_at + (h.ranks + 1) * sizeof(std::uint64_t) + span[0]));
+      if (in.read(state.data(), static_cast<std::streamsize>(state.size()))) return state;
+    }
+    throw io::OutputError("--restart: " + path + " is cut short");
+  }
+
+  void archive(io::Archive& a) override {
+    for (int k = 0; k < D; ++k) a & lo_[k] & hi_[k];
+    a & reach_;
+    std::vector<long> split;
+    if (!a.is_loading()) split = partition_->split();
+    a & split;
+    if (a.is_loading()) {
+      build(reach_);
+      partition_->split_as(split);
+      neighbours_ = partition_->neighbours();
+      index_mirrors();
+    }
+    a & present_ & steps_since_ & now_ & previous_;
+    a & stats_.migrations & stats_.repartitions & stats_.fills & stats_.bytes_sent & stats_.halo_particles &
+        stats_.migrated;
   }
 
   // --- the halo (particles/halo.hpp) ---
@@ -247,7 +300,26 @@ class Domain final : public Decomposition<D> {
     std::vector<std::vector<std::uint32_t>> send;  // local particles each one gets
     std::vector<std::size_t> recv;                 // how many it sends here
     std::size_t n_real = 0, total = 0;             // total = sum of recv
+    void archive(io::Archive& a) { a & ranks & send & recv & n_real & total; }
   };
+
+  std::uint64_t exclusive_sum(std::uint64_t n) const {
+    std::uint64_t before = 0;
+    MPI_Exscan(&n, &before, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
+    return comm_.root() ? 0 : before;
+  }
+  // In pieces of at most 1 GiB (an MPI count is an int).
+  static bool write_at(MPI_File f, MPI_Offset at, const void* data, std::size_t n) {
+    const auto* bytes = static_cast<const char*>(data);
+    for (std::size_t done = 0; done < n;) {
+      const std::size_t piece = std::min<std::size_t>(n - done, std::size_t{1} << 30);
+      if (MPI_File_write_at(f, at + static_cast<MPI_Offset>(done), bytes + done, static_cast<int>(piece), MPI_BYTE,
+                            MPI_STATUS_IGNORE) != MPI_SUCCESS)
+        return false;
+      done += piece;
+    }
+    return true;
+  }
   // A neighbour's leaf next to one of this rank's.
   struct Adjacent {
     std::uint32_t neighbour;

@@ -97,5 +97,7 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
   add_test(NAME run_over_ranks
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
                    ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml)
-  set_tests_properties(critical_over_ranks run_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
+  add_test(NAME restart_over_ranks
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()

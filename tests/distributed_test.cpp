@@ -322,9 +322,12 @@ std::map<std::uint64_t, std::array<double, 2 * D + 1>> state_by_id(const Simulat
 }
 
 // A checkpoint of a run over the ranks, taken halfway, continued on as many ranks and on
-// one: both end where the uninterrupted run ends, to round-off (the continued run evaluates
-// at the recorded state in another order). 1e-9 of the flyer's speed and of the state's
-// scale; a lost or stale field (a rate, a burn fraction) moves them by 1e-4 or more.
+// one. On as many ranks each rank takes its exact state back (particles, workspace, the
+// split and the halo's plans), and the continued run is the uninterrupted one bit for bit.
+// On one process without a decomposition the particles are read as shares and evaluated
+// anew at their recorded state in another order: to round-off, 1e-9 of the flyer's speed
+// and of the state's scale (a lost or stale field, a rate or a burn fraction, moves them by
+// 1e-4 or more).
 TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
   const auto deck = deck::Deck::parse(kFlyer2D, "distributed_restart", {"time.end_us=0.04"});
   const RunConfig cfg = make_config(deck, true);
@@ -358,9 +361,17 @@ TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
     EXPECT_EQ(b.steps(), a.steps());
     const auto got = state_by_id(b);
     ASSERT_EQ(got.size(), expected.size());
+    // On as many ranks as wrote it, bit for bit; else to round-off.
+    const bool same_ranks = c.get() == MPI_COMM_WORLD;
     for (const auto& [id, s] : expected) {
       const auto& t = got.at(id);
-      for (int k = 0; k < 5; ++k) EXPECT_NEAR(s[k], t[k], 1e-9 * (k < 2 ? 1.0 : 3.0)) << "id " << id << " entry " << k;
+      for (int k = 0; k < 5; ++k) {
+        if (same_ranks) ASSERT_EQ(s[k], t[k]) << "id " << id << " entry " << k;
+        else EXPECT_NEAR(s[k], t[k], 1e-9 * (k < 2 ? 1.0 : 3.0)) << "id " << id << " entry " << k;
+      }
+    }
+    if (same_ranks) {
+      EXPECT_EQ(b.decomposition()->stats().migrations, a.decomposition()->stats().migrations);
     }
   }
 }

@@ -16,7 +16,7 @@
 namespace ignis {
 namespace {
 
-constexpr const char* kMagic = "ignis checkpoint 1\n";
+constexpr const char* kMagic = "ignis checkpoint 2\n";
 
 // The first line where two deck echoes differ (they are printed one key per line).
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -74,6 +74,10 @@ void read_checkpoint(const std::string& path, int dimension, const std::string& 
       a & magic;
     } catch (const std::runtime_error&) {
     }
+    if (magic != kMagic && magic.starts_with("ignis checkpoint "))
+      throw io::OutputError("--restart: " + path + " is of another ignis version (format " +
+                            magic.substr(17, magic.size() - 18) + ", this build reads " +
+                            std::string(kMagic).substr(17, 1) + "): continue it with the build that wrote it");
     if (magic != kMagic) throw io::OutputError("--restart: " + path + " is not an ignis checkpoint");
     a & dim & deck;
     if (dim != dimension)

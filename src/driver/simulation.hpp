@@ -196,10 +196,12 @@ class Simulation {
   // continues the run bit for bit. The materials, boundaries and settings are the deck's.
   // A distributed run's checkpoint holds no particles and no workspace: its particles are
   // in a file of their own, which every rank writes together (write_checkpoint_particles)
-  // and each reads its share of on any number of ranks (set_checkpoint_directory first);
-  // the ranks split them and evaluate the rates anew at their recorded state
-  // (reorder_and_evaluate), so the continued run is the uninterrupted one to round-off. A
-  // serial checkpoint loads so on several ranks too.
+  // with each rank's exact state after them (particles, workspace, decomposition). On as
+  // many ranks as wrote it, each rank takes its state back and the run continues bit for
+  // bit; on any other number each reads a share of the particles
+  // (set_checkpoint_directory first), the ranks split them and evaluate the rates anew at
+  // their recorded state (reorder_and_evaluate), so the continued run is the uninterrupted
+  // one to round-off. A serial checkpoint loads so on several ranks too.
   void archive(io::Archive& a) {
     bool apart = a.is_loading() ? false : domain_ != nullptr;  // the particles in their file
     a & apart;
@@ -226,9 +228,20 @@ class Simulation {
       return;
     }
     if (apart) {
-      if constexpr (D > 1)
-        loaded = parallel::Domain<D>::read_particles(comm_, checkpoint_dir_ + "/" + particles_file_,
-                                                     scene_.particles, tag);
+      if constexpr (D > 1) {
+        const std::string file = checkpoint_dir_ + "/" + particles_file_;
+        // On as many ranks as wrote it: each rank as it was, bit for bit.
+        if (auto state = split ? parallel::Domain<D>::read_rank_state(comm_, file, tag) : std::nullopt) {
+          io::Archive r = io::Archive::loading(std::move(*state));
+          r & scene_.particles & work_;
+          auto d = std::make_unique<parallel::Domain<D>>(comm_, r, par_.imbalance, weights());
+          work_.halo = d.get();
+          domain_ = std::move(d);
+          n_total_ = count_all();
+          return;
+        }
+        loaded = parallel::Domain<D>::read_particles(comm_, file, scene_.particles, tag);
+      }
     }
     scene_.whole = !apart || !comm_.distributed();  // a share each, or every particle
     scene_.particles = std::move(loaded);
@@ -245,7 +258,11 @@ class Simulation {
   void write_checkpoint_particles(const std::string& dir) {
     if (!domain_) return;
     particles_file_ = fmt::format("checkpoint-{}.particles", steps_);
-    domain_->write_particles(dir + "/" + particles_file_, scene_.particles, static_cast<std::uint64_t>(steps_));
+    io::Archive state = io::Archive::saving();  // what restores this rank exactly
+    state & scene_.particles & work_;
+    domain_->archive(state);
+    domain_->write_particles(dir + "/" + particles_file_, scene_.particles, static_cast<std::uint64_t>(steps_),
+                             state.bytes());
   }
   // Where a checkpoint to be loaded keeps its particles (a distributed run's).
   void set_checkpoint_directory(std::string dir) { checkpoint_dir_ = std::move(dir); }
@@ -357,13 +374,15 @@ class Simulation {
         hi[k] = up[k];
       }
       h_max = -down[D];
-      const parallel::Weights weights{prm_.skip_rest ? par_.weight_at_rest : 1.0, par_.weight_burning};
-      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance, weights);
+      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance, weights());
       d->distribute(p, whole);
       work_.halo = d.get();
       work_.sort_interval = 0;  // the migrations reorder
       domain_ = std::move(d);
     }
+  }
+  parallel::Weights weights() const {
+    return {prm_.skip_rest ? par_.weight_at_rest : 1.0, par_.weight_burning};
   }
   // The specific energy of a material's particles at t = 0 (the pellet starts at rest in one
   // state).

@@ -22,7 +22,7 @@ void archive(io::Archive& a, EvaluatedState<D>& s) {
 template <int D>
 void archive(io::Archive& a, ParticleSet<D>& p) {
   for_each_field(p, [&a](const auto&, auto& values) { a & values; });
-  a & p.n_real & p.origin & p.image & p.next_id;
+  a & p.n_real & p.n_halo & p.origin & p.image & p.next_id;
 }
 
 inline void archive(io::Archive& a, NeighbourList& nl) { a & nl.offset & nl.index & nl.skipped; }
