@@ -15,7 +15,10 @@
 // - quiet: fully burnt, pristine and at rest, or (where a quiet pressure is set) inert
 //   (unburnt), below that pressure in magnitude and not compressing: released;
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
-//   about to strike).
+//   about to strike); where a shock indicator is set, only where it burns, where it is a
+//   pristine body in motion, or where -h div v / c exceeds the indicator (the shock band);
+// - disturbed where the indicator leaves it out: neither a seed nor quiet (it does not draw
+//   the band, and mode e does not remap it).
 // The band is every point within `lead` of a seed: as deep as a shock travels until the next
 // regularisation plus a buffer, so the material the shock will reach is refined while it is
 // still pristine. Band leaves are refined to the finest level; every other leaf holds only
@@ -53,6 +56,8 @@ struct AdaptSettings {
   double lead = 0;          // mm: the band's reach around the seeds
   double F_low = 1e-4, F_high = 0.99;  // burning between them; fully burnt above F_high
   double quiet_pressure = 0;           // GPa: released inert material is below it in magnitude (0: none is)
+  double shock_indicator = 0;          // -h div v / c above it: the shock band (0: every disturbed particle seeds)
+  double lead_factor = 1.5;            // the band: this times the seeds' travel to the next regularisation
   bool remap_all = false;              // mode d; mode e when false
   // Relative to the initial density and (1 + |e0|) for e; km/s for v: within it a particle is
   // still in its material's initial state.
@@ -83,7 +88,7 @@ PristineState pristine_state_of(const sph::ParticleSet<D>& p) {
   return s;
 }
 
-enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet };
+enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet, disturbed };
 
 template <int D>
 struct Classified {
@@ -108,8 +113,10 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     const bool at_rest = p.v[a].squaredNorm() <= tol * tol;
     const bool burnt = burning && p.F[a] >= s.F_high;
     const bool inert = !burning || p.F[a] <= s.F_low;
+    const bool shocked = s.shock_indicator <= 0 || -p.h[a] * p.div_v[a] > s.shock_indicator * p.c[a];
     if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
     else if (burnt || (inert && std::abs(p.P[a]) < s.quiet_pressure && p.div_v[a] >= 0.0)) c.kind[a] = Kind::quiet;
+    else if (inert && !shocked) c.kind[a] = Kind::disturbed;
     else c.kind[a] = Kind::seed;
     c.seeds += c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving;
     const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);

@@ -153,6 +153,10 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   }
   w.since_last_evaluation = 0.0;
   compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask(), gradients);
+  // The Cullen-Dehnen switch keeps its own div v (the velocity gradient's trace); elsewhere
+  // it is the continuity equation's, for the snapshots and the grid's shock band.
+  if (prm.dissipation.mode != Switch::cullen_dehnen)
+    for (std::size_t a = 0; a < p.n_real; ++a) p.div_v[a] = -w.rates.dlnrho[a];
   if (prm.dissipation.variable()) {
     switch_rates(p, w.rates, prm.dissipation, w.dalpha, w.dlambda);
   } else {

@@ -127,6 +127,41 @@ TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {
   for (const auto& face : f.faces()) EXPECT_LE(std::abs(f.leaf(face.low).level - f.leaf(face.high).level), 1);
 }
 
+// The shock band by the indicator -h div v / c: on [2, 5) inert shocked material (P = 5)
+// released behind its shock (div v = +1), the shock itself on [4.99, 5) (div v = -10, so
+// -h div v / c = 2e-3 x 10 / 2 = 0.01). With the indicator at 0.005 only the shock seeds
+// the band and the released material is disturbed (neither seed nor quiet): the band (lead
+// 0.1) leaves [2, 4.8) coarse. Unset, every disturbed particle seeds, as before.
+TEST(Adaptive, TheShockIndicatorDrawsTheBandAroundTheShockOnly) {
+  auto p = burning_state();
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    p.c[a] = 2.0;
+    if (p.x[a][0] < 5.0) {
+      p.F[a] = 0.0;
+      p.div_v[a] = p.x[a][0] > 4.99 ? -10.0 : 1.0;
+    }
+  }
+  const auto pristine = coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2));
+  auto s = settings_1d();
+  const auto all = coupling::classify(p, pristine, s);
+  EXPECT_EQ(all.seeds, 5000u);
+  s.shock_indicator = 0.005;
+  const auto c = coupling::classify(p, pristine, s);
+  auto kind_at = [&](double x) { return c.kind[static_cast<std::size_t>(x / 1e-3)]; };
+  EXPECT_EQ(kind_at(4.995), coupling::Kind::seed);
+  EXPECT_EQ(kind_at(3.0), coupling::Kind::disturbed);
+  EXPECT_EQ(kind_at(6.0), coupling::Kind::pristine_at_rest);
+  EXPECT_EQ(c.seeds, 10u);
+  s.shock_indicator = 0.02;  // above the shock's 0.01: nothing seeds
+  EXPECT_EQ(coupling::classify(p, pristine, s).seeds, 0u);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  auto level_at = [&f](double x) { return f.leaf(f.locate({x})).level; };
+  EXPECT_EQ(level_at(4.95), 3);
+  EXPECT_EQ(level_at(5.05), 3);
+  EXPECT_EQ(level_at(3.0), 0);
+}
+
 // Mode e on the burning state: the seeds stay as they are (their ids, their state), the
 // pristine material ahead is coarsened exactly (rho, e, v, x0 = x bit for bit), the burnt
 // material coarsened conservatively; totals to round-off.

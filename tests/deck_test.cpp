@@ -202,7 +202,17 @@ TEST(Deck, ResolutionModeKeysAreCheckedAgainstTheMode) {
   expect_contains(config_error({"resolution.mode=zoned"}), "key 'resolution.mode': expected a 2D or 3D scene");
   expect_contains(config_error({"resolution.mode=ahead", "resolution.burn_low=0.5", "resolution.burn_high=0.4"}),
                   "key 'resolution.burn_high': expected above resolution.burn_low (0.5)");
+  expect_contains(config_error({"resolution.mode=uniform", "resolution.lead_factor=2"}),
+                  "key 'resolution.lead_factor': expected no value with resolution.mode = \"uniform\" (it applies to grid and ahead)");
+  expect_contains(config_error({"resolution.mode=ahead", "resolution.shock_indicator=0"}),
+                  "key 'resolution.shock_indicator': expected a number > 0");
+  const auto tags = ignis::make_config(
+      Deck::parse(kGood, "deck.toml", {"resolution.mode=grid", "resolution.shock_indicator=0.05", "resolution.lead_factor=2"}));
+  EXPECT_EQ(tags.shock_indicator, 0.05);
+  EXPECT_EQ(tags.lead_factor, 2.0);
   const auto c = ignis::make_config(Deck::parse(kGood, "deck.toml", {"resolution.mode=ahead", "resolution.d_over_dx=80"}));
+  EXPECT_EQ(c.shock_indicator, 0.0);  // unset: every disturbed particle seeds the band
+  EXPECT_EQ(c.lead_factor, 1.5);
   EXPECT_EQ(c.levels, 3);  // unset: d_over_dx / 8
   EXPECT_EQ(c.regularise_every, 50);
   EXPECT_EQ(config_error({"resolution.mode=ahead", "resolution.base_d_over_dx=5"}), "");

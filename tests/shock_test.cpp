@@ -80,3 +80,39 @@ TEST_F(InertImpact, ShockSpeedMatchesTheHugoniot) {
   EXPECT_NEAR(0.08 / (t2 - t1), match.target.Us, 0.01 * match.target.Us)
       << "Hugoniot Us = " << match.target.Us << " mm/us";
 }
+
+// The snapshots' velocity divergence (the continuity equation's, -d ln rho / dt, where no
+// Cullen-Dehnen switch keeps its own) obeys the divergence theorem: over the pellet's
+// particles of initial depth 0.03-0.25 mm, which hold the shock at 30 ns (about 0.12 mm
+// deep), the sum of V_a div v_a is the velocity jump between the window's ends, v(0.25) -
+// v(0.03), measured from the snapshot's velocities alone. 3 % of the jump: the SPH
+// gradient's lattice moment is 0.996 at h = 2 dx, and the ends' kernels reach 2 h past
+// them into smooth flow. Ahead of the shock the material is at rest (div v = 0).
+TEST(InertImpactSnapshot, VelocityDivergenceIsTheContinuityEquations) {
+  const std::string dir = test::fresh_dir("shock_test_div_v");
+  const auto outcome = test::run_deck(test::kInertDeck,
+                                      {"resolution.d_over_dx=20", "time.end_us=0.03",
+                                       "output.snapshot_interval_us=0.03", "resolution.mode=standard"},
+                                      dir);
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.exit;
+  const std::string snap = dir + "/snapshots/0001.h5";
+  const auto div_v = test::read_dataset(snap, "velocity_divergence");
+  const auto v = test::read_dataset(snap, "velocity");
+  const auto x0 = test::read_dataset(snap, "initial_position");
+  const auto m = test::read_dataset(snap, "mass");
+  const auto rho = test::read_dataset(snap, "density");
+  const auto material = test::read_dataset(snap, "material");
+  double sum = 0, v_left = 0, v_right = 0, left = 1e9, right = -1e9, ahead = 0;
+  for (std::size_t a = 0; a < div_v.size(); ++a) {
+    const double depth = x0[3 * a];
+    if (material[a] != 1 || depth < 0.03 || depth > 0.25) continue;
+    sum += m[a] / rho[a] * div_v[a];
+    if (depth < left) left = depth, v_left = v[3 * a];
+    if (depth > right) right = depth, v_right = v[3 * a];
+    if (depth > 0.2) ahead = std::max(ahead, std::abs(div_v[a]));
+  }
+  const double jump = v_right - v_left;
+  ASSERT_LT(jump, -0.3) << "the window should hold the shock (particle velocity ~0.7 km/s)";
+  EXPECT_NEAR(sum, jump, 0.03 * std::abs(jump));
+  EXPECT_LT(ahead, 1e-9);
+}

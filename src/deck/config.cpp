@@ -124,6 +124,8 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c, bool distributed) {
       bad(d, key, fmt::format("no value with resolution.mode = {} (it applies to {})", label, modes), "a value");
   };
   only_with("resolution.regularise_every", repeated, "uniform, grid and ahead");
+  for (const char* key : {"resolution.shock_indicator", "resolution.lead_factor"})
+    only_with(key, c.resolution == R::grid || c.resolution == R::ahead, "grid and ahead");
   for (const char* key : {"resolution.base_d_over_dx", "resolution.quiet_pressure_GPa",
                           "resolution.burn_low", "resolution.burn_high"})
     only_with(key, zoning, "zoned, grid and ahead");
@@ -143,6 +145,8 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c, bool distributed) {
   c.levels = static_cast<int>(std::lround(ratio));
   auto number_or = [&d](const char* key, double fallback) { return d.has(key) ? d.number(key) : fallback; };
   c.quiet_pressure = number_or("resolution.quiet_pressure_GPa", 0.0);
+  c.shock_indicator = number_or("resolution.shock_indicator", 0.0);
+  c.lead_factor = number_or("resolution.lead_factor", 1.5);
   c.burn_low = number_or("resolution.burn_low", 1e-4);
   c.burn_high = number_or("resolution.burn_high", 0.99);
   if (!(c.burn_low < c.burn_high))

@@ -108,6 +108,8 @@ struct RunConfig {
   int levels = 0;               // zoned, grid, ahead: log2(d_over_dx / base_d_over_dx)
   double quiet_pressure = 0;    // GPa; 0: released material is not quiet
   double burn_low = 1e-4, burn_high = 0.99;
+  double shock_indicator = 0;   // -h div v / c; 0: every disturbed particle seeds the band
+  double lead_factor = 1.5;
   // section 6.2's moving domain (domain.inflow, domain.outflow)
   struct OpenDomain {
     enum class Inflow { off, tracked, prescribed } inflow = Inflow::off;

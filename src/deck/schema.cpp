@@ -144,6 +144,14 @@ std::vector<KeySpec> make_schema() {
                "compressing is released (quiet: it may be coarsened; never refined again); "
                "unset: 0, none is (a flyer coarsened and refined as waves cross it can grow a "
                "tensile instability)"});
+  s.push_back({"resolution.shock_indicator", Type::number, std::nullopt, false, 0, 100, true, {},
+               "grid, ahead: the shock band: unburnt material seeds the refined band only where "
+               "-h div v / c exceeds this (disturbed material below it neither draws the band nor "
+               "is quiet); unset: all material neither pristine nor quiet seeds it"});
+  s.push_back({"resolution.lead_factor", Type::number, std::nullopt, false, 0, 100, true, {},
+               "grid, ahead: the band reaches this many times as far as the fastest seed's "
+               "signal (c + |v|) runs until the next regularisation, plus h_fine + h_coarse; "
+               "unset: 1.5"});
   s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
                "grid, ahead: material with F above it is burning (never quiet) until F "
                "reaches resolution.burn_high; unset: 1e-4"});

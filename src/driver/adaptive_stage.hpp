@@ -164,10 +164,11 @@ struct AdaptiveRegularisation : Stage<D> {
   }
 
  private:
-  // How far the band reaches from the seeds: 1.5 times as far as the fastest seed's signal
-  // (c + |v|) runs in the N steps to the next regularisation (at the last step's dt; before
-  // the first, the CFL bound on it), plus h_fine + h_coarse, the reach between a fine
-  // particle and a coarse one: the coarse particles beside the band see nothing until then.
+  // How far the band reaches from the seeds: lead_factor (1.5) times as far as the fastest
+  // seed's signal (c + |v|) runs in the N steps to the next regularisation (at the last
+  // step's dt; before the first, the CFL bound on it), plus h_fine + h_coarse, the reach
+  // between a fine particle and a coarse one: the coarse particles beside the band see
+  // nothing until then.
   double lead_distance(const Simulation<D>& sim, const coupling::Classified<D>& c) const {
     const auto& p = sim.particles();
     double speed = 0, h_min = std::numeric_limits<double>::infinity();
@@ -178,7 +179,7 @@ struct AdaptiveRegularisation : Stage<D> {
     }
     const double dt = sim.dt() > 0 ? sim.dt() : (speed > 0 ? cfl * h_min / speed : 0.0);
     const double reach = settings.h_over_dx * settings.fine_spacing * (1.0 + std::ldexp(1.0, settings.levels));
-    return 1.5 * static_cast<double>(std::max(every, 1L)) * dt * speed + reach;
+    return settings.lead_factor * static_cast<double>(std::max(every, 1L)) * dt * speed + reach;
   }
 
   // Mode d: the particle spacing per leaf from the smoothing-length field, the leaves'

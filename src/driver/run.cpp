@@ -289,6 +289,8 @@ AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunCon
   a.per_leaf = static_cast<int>(std::ceil(2.0 * cfg.scene.h_over_dx - 1e-9));
   a.quiet_pressure = cfg.quiet_pressure;
   a.F_low = cfg.burn_low;
+  a.shock_indicator = cfg.shock_indicator;
+  a.lead_factor = cfg.lead_factor;
   a.F_high = cfg.burn_high;
   const Zoning z = cfg.resolution == R::zoned ? Zoning::zoned : cfg.resolution == R::grid ? Zoning::grid : Zoning::ahead;
   auto stage = std::make_unique<AdaptiveRegularisation<D>>(z, cfg.regularise_every, cfg.cfl, a,
