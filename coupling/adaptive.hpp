@@ -12,12 +12,18 @@
 // Each particle is
 // - pristine: still in its material's initial state, to 1e-9 (rho and e; nothing but SPH's
 //   exponentially small precursor has reached it, so remapping it is exact to that);
-// - quiet: fully burnt, pristine and at rest, or (where a quiet pressure is set) inert
-//   (unburnt), below that pressure in magnitude and not compressing: released;
+// - quiet: fully burnt (where coarsen_burnt is set), pristine and at rest, or (where a quiet
+//   pressure is set) inert (unburnt), below that pressure in magnitude and not compressing:
+//   released. Burnt products coarsened behind a 1D detonation grew velocity and mass noise
+//   at the coarse side until a particle's state went unphysical (5 of 6 runs of
+//   examples/1d/flyer_reactive.toml at d/dx = 20-80, 2.3 and 2.8 km/s; none with them
+//   left alone): they are disturbed unless coarsen_burnt is set;
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
-//   about to strike); where a shock indicator is set, only where it burns, where it is a
-//   pristine body in motion, or where -h div v / c exceeds the indicator (the shock band);
-// - disturbed where the indicator leaves it out: neither a seed nor quiet (it does not draw
+//   about to strike). The seeds are the union of the shock band (where a shock indicator is
+//   set, only where -h div v / c exceeds it), the burn band (burning, F_low < F < F_high; or,
+//   where a burn gradient is set, only where |grad F| h exceeds it: the front) and the
+//   pristine bodies in motion;
+// - disturbed where the indicators leave it out: neither a seed nor quiet (it does not draw
 //   the band, and mode e does not remap it).
 // The band is every point within `lead` of a seed: as deep as a shock travels until the next
 // regularisation plus a buffer, so the material the shock will reach is refined while it is
@@ -44,6 +50,8 @@
 #include "coupling/transfer.hpp"
 #include "grid/binning.hpp"
 #include "grid/forest.hpp"
+#include "particles/kernel.hpp"
+#include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
 
 namespace ignis::coupling {
@@ -57,7 +65,9 @@ struct AdaptSettings {
   double F_low = 1e-4, F_high = 0.99;  // burning between them; fully burnt above F_high
   double quiet_pressure = 0;           // GPa: released inert material is below it in magnitude (0: none is)
   double shock_indicator = 0;          // -h div v / c above it: the shock band (0: every disturbed particle seeds)
+  double burn_gradient = 0;            // |grad F| h above it: the burn band (0: F_low < F < F_high)
   double lead_factor = 1.5;            // the band: this times the seeds' travel to the next regularisation
+  bool coarsen_burnt = false;          // fully burnt products are quiet (else disturbed)
   bool remap_all = false;              // mode d; mode e when false
   // Relative to the initial density and (1 + |e0|) for e; km/s for v: within it a particle is
   // still in its material's initial state.
@@ -97,8 +107,31 @@ struct Classified {
   std::size_t seeds = 0;
 };
 
+// |grad F| h of each real particle: the SPH gradient sum_b V_b (F_b - F_a) grad_a W_ab over
+// the last evaluation's lists (none yet, or no F: all zero).
 template <int D>
-Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, const AdaptSettings& s) {
+std::vector<double> burn_steepness(const sph::ParticleSet<D>& p, const sph::NeighbourList& nl) {
+  std::vector<double> g(p.n_real, 0.0);
+  if (p.F.empty() || nl.particles() != p.n_real) return g;
+  using K = sph::Wendland<D>;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    sph::Vec<D> grad = sph::Vec<D>::Zero();
+    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const std::uint32_t b = nl.index[k];
+      const sph::Vec<D> r = p.x[a] - p.x[b];
+      grad += p.m[b] / p.rho[b] * (p.F[b] - p.F[a]) * K::gradient_factor(r.norm(), 0.5 * (p.h[a] + p.h[b])) * r;
+    }
+    g[a] = grad.norm() * p.h[a];
+  }
+  return g;
+}
+
+// `steepness`: burn_steepness, where the settings set a burn gradient.
+template <int D>
+Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, const AdaptSettings& s,
+                       const std::vector<double>& steepness = {}) {
+  if (s.burn_gradient > 0 && steepness.size() != p.n_real)
+    throw std::invalid_argument("coupling::classify: a burn gradient needs the burn's steepness of every particle");
   Classified<D> c;
   c.kind.resize(p.n_real);
   c.level.resize(p.n_real);
@@ -113,11 +146,14 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     const bool at_rest = p.v[a].squaredNorm() <= tol * tol;
     const bool burnt = burning && p.F[a] >= s.F_high;
     const bool inert = !burning || p.F[a] <= s.F_low;
-    const bool shocked = s.shock_indicator <= 0 || -p.h[a] * p.div_v[a] > s.shock_indicator * p.c[a];
+    const bool released = inert && std::abs(p.P[a]) < s.quiet_pressure && p.div_v[a] >= 0.0;
+    const bool quiet = (burnt && s.coarsen_burnt) || released;
+    const bool shock_band =
+        s.shock_indicator > 0 ? -p.h[a] * p.div_v[a] > s.shock_indicator * p.c[a] : !quiet && !burnt;
+    const bool burn_band = s.burn_gradient > 0 ? steepness[a] > s.burn_gradient : !inert && !burnt;
     if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
-    else if (burnt || (inert && std::abs(p.P[a]) < s.quiet_pressure && p.div_v[a] >= 0.0)) c.kind[a] = Kind::quiet;
-    else if (inert && !shocked) c.kind[a] = Kind::disturbed;
-    else c.kind[a] = Kind::seed;
+    else if (shock_band || burn_band) c.kind[a] = Kind::seed;
+    else c.kind[a] = quiet ? Kind::quiet : Kind::disturbed;
     c.seeds += c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving;
     const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
     c.level[a] = std::clamp(static_cast<int>(std::lround(std::log2(s.spacing(0) / own))), 0, s.levels);

@@ -75,6 +75,7 @@ coupling::AdaptSettings settings_1d() {
   s.per_leaf = 4;  // leaves of 4e-3 at the finest, 3.2e-2 at the coarsest
   s.h_over_dx = 2;
   s.lead = 0.1;
+  s.coarsen_burnt = true;  // the burning state's products below 2 are quiet
   return s;
 }
 
@@ -127,6 +128,18 @@ TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {
   for (const auto& face : f.faces()) EXPECT_LE(std::abs(f.leaf(face.low).level - f.leaf(face.high).level), 1);
 }
 
+// By default (resolution.coarsen_burnt unset) fully burnt products are disturbed: neither
+// quiet (mode ahead never coarsens them) nor seeds.
+TEST(Adaptive, BurntProductsAreLeftAloneUnlessTheyMayBeCoarsened) {
+  const auto p = burning_state();
+  auto s = settings_1d();
+  s.coarsen_burnt = false;
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  EXPECT_EQ(c.kind[1000], coupling::Kind::disturbed);  // x = 1: fully burnt
+  EXPECT_EQ(c.kind[3000], coupling::Kind::seed);       // burning
+  EXPECT_EQ(c.seeds, 3000u);
+}
+
 // The shock band by the indicator -h div v / c: on [2, 5) inert shocked material (P = 5)
 // released behind its shock (div v = +1), the shock itself on [4.99, 5) (div v = -10, so
 // -h div v / c = 2e-3 x 10 / 2 = 0.01). With the indicator at 0.005 only the shock seeds
@@ -160,6 +173,52 @@ TEST(Adaptive, TheShockIndicatorDrawsTheBandAroundTheShockOnly) {
   EXPECT_EQ(level_at(4.95), 3);
   EXPECT_EQ(level_at(5.05), 3);
   EXPECT_EQ(level_at(3.0), 0);
+}
+
+// Every particle's neighbours within 2 h on a 1D lattice (brute force over the sorted sites).
+sph::NeighbourList lattice_neighbours(const sph::ParticleSet<1>& p) {
+  sph::NeighbourList nl;
+  nl.offset.push_back(0);
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    for (std::size_t b = a >= 8 ? a - 8 : 0; b < std::min(p.n_real, a + 9); ++b)
+      if (b != a && std::abs(p.x[a][0] - p.x[b][0]) < 2.0 * p.h[a]) nl.index.push_back(static_cast<std::uint32_t>(b));
+    nl.offset.push_back(static_cast<std::uint32_t>(nl.index.size()));
+  }
+  return nl;
+}
+
+// The burn band by |grad F| h. The SPH gradient of F = x / 8 on the lattice (h = 2 dx) is
+// 1/8 to its lattice moment (0.4 %; 1 % asserted) away from the ends. On the burning state
+// with F = 1 below 2 and 0.5 on [2, 5), with the gradient at 0.05, only the front at 2
+// seeds (the step of 0.5 seen through the kernel: |grad F| h of 0.14 one spacing from it,
+// below 0.05 from 1.5 h on: two particles a side) and the shock at 5 (its ten particles,
+// by the indicator); the uniformly burning material between is disturbed.
+TEST(Adaptive, TheBurnGradientDrawsTheBandAroundTheFrontOnly) {
+  auto ramp = lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-2, 2.0);
+  ramp.F.assign(ramp.size(), 0.0);
+  for (std::size_t a = 0; a < ramp.n_real; ++a) ramp.F[a] = ramp.x[a][0] / 8.0;
+  const auto g = coupling::burn_steepness(ramp, lattice_neighbours(ramp));
+  for (std::size_t a = 10; a + 10 < ramp.n_real; ++a) EXPECT_NEAR(g[a] / ramp.h[a], 0.125, 0.00125) << a;
+
+  auto p = burning_state();
+  for (std::size_t a = 0; a < p.n_real; ++a) p.c[a] = 2.0;
+  const auto pristine = coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2));
+  auto s = settings_1d();
+  s.shock_indicator = 0.005;
+  s.burn_gradient = 0.05;
+  EXPECT_THROW(coupling::classify(p, pristine, s), std::invalid_argument);
+  const auto steep = coupling::burn_steepness(p, lattice_neighbours(p));
+  const auto c = coupling::classify(p, pristine, s, steep);
+  auto kind_at = [&](double x) { return c.kind[static_cast<std::size_t>(x / 1e-3)]; };
+  EXPECT_GT(steep[2000], 0.2);
+  EXPECT_EQ(kind_at(1.9995), coupling::Kind::seed);  // the front, burnt side
+  EXPECT_EQ(kind_at(2.0005), coupling::Kind::seed);  // the front, burning side
+  EXPECT_EQ(kind_at(1.0), coupling::Kind::quiet);    // burnt, behind it
+  EXPECT_EQ(kind_at(3.0), coupling::Kind::disturbed);
+  EXPECT_EQ(kind_at(4.995), coupling::Kind::seed);   // the shock
+  EXPECT_EQ(c.seeds, 14u);
+  s.burn_gradient = 0;  // the F window: all of [2, 5) burns
+  EXPECT_EQ(coupling::classify(p, pristine, s).seeds, 3000u);
 }
 
 // Mode e on the burning state: the seeds stay as they are (their ids, their state), the

@@ -131,6 +131,30 @@ TEST(Reaction, FrontRuleFindsWhereTheShockReachesTheDetonationSpeed) {
   EXPECT_LT(rx.at("first_burnt").at("L_run_mm").number(), L_run);
 }
 
+// The default resolution mode (ahead) carries a detonation through to the end of the run
+// and agrees with standard SPH: 50 um at 2.8 km/s, d/dx = 20, to 0.8 us. Measured: L_run
+// 0.68375 against 0.68125 mm (one spacing, 2.5 um, apart; 2 asserted), the 0.5 mm gauge's
+// peak 18.396 against 18.405 GPa (0.05 %; 1 % asserted). Coarsening the burnt products
+// behind the detonation (resolution.coarsen_burnt = true) ended this run with an
+// unphysical state at 0.50 us.
+TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
+  double L_run[2], peak[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string dir = test::fresh_dir(k ? "reactive_ahead" : "reactive_standard");
+    const auto out = test::run_deck(kReactiveDeck,
+                                    {"resolution.d_over_dx=20", "flyer.velocity_km_s=2.8",
+                                     k ? "resolution.mode=ahead" : "resolution.mode=standard"},
+                                    dir);
+    ASSERT_EQ(out.exit_code, 0) << out.exit;
+    const auto s = summary_of(dir);
+    L_run[k] = s.at("L_run_mm").number();
+    const auto g = diagnostics::read_gauges_csv(dir + "/gauges_max.csv");
+    peak[k] = *std::max_element(g.P[1].begin(), g.P[1].end());
+  }
+  EXPECT_NEAR(L_run[1], L_run[0], 0.005);
+  EXPECT_NEAR(peak[1], peak[0], 0.01 * peak[0]);
+}
+
 TEST(Reaction, FailureToDetonateGivesNegativeIndicator) {
   const std::string dir = test::fresh_dir("fails");
   const auto out = test::run_deck(kReactiveDeck,

@@ -124,8 +124,9 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c, bool distributed) {
       bad(d, key, fmt::format("no value with resolution.mode = {} (it applies to {})", label, modes), "a value");
   };
   only_with("resolution.regularise_every", repeated, "uniform, grid and ahead");
-  for (const char* key : {"resolution.shock_indicator", "resolution.lead_factor"})
+  for (const char* key : {"resolution.shock_indicator", "resolution.burn_gradient", "resolution.lead_factor"})
     only_with(key, c.resolution == R::grid || c.resolution == R::ahead, "grid and ahead");
+  only_with("resolution.coarsen_burnt", c.resolution == R::ahead, "ahead");
   for (const char* key : {"resolution.base_d_over_dx", "resolution.quiet_pressure_GPa",
                           "resolution.burn_low", "resolution.burn_high"})
     only_with(key, zoning, "zoned, grid and ahead");
@@ -147,6 +148,8 @@ void read_resolution_mode(const deck::Deck& d, RunConfig& c, bool distributed) {
   c.quiet_pressure = number_or("resolution.quiet_pressure_GPa", 0.0);
   c.shock_indicator = number_or("resolution.shock_indicator", 0.0);
   c.lead_factor = number_or("resolution.lead_factor", 1.5);
+  c.burn_gradient = number_or("resolution.burn_gradient", 0.0);
+  c.coarsen_burnt = d.has("resolution.coarsen_burnt") && d.boolean("resolution.coarsen_burnt");
   c.burn_low = number_or("resolution.burn_low", 1e-4);
   c.burn_high = number_or("resolution.burn_high", 0.99);
   if (!(c.burn_low < c.burn_high))

@@ -110,6 +110,8 @@ struct RunConfig {
   double burn_low = 1e-4, burn_high = 0.99;
   double shock_indicator = 0;   // -h div v / c; 0: every disturbed particle seeds the band
   double lead_factor = 1.5;
+  double burn_gradient = 0;     // |grad F| h; 0: the burn band is burn_low < F < burn_high
+  bool coarsen_burnt = false;   // ahead: fully burnt products may be coarsened
   // section 6.2's moving domain (domain.inflow, domain.outflow)
   struct OpenDomain {
     enum class Inflow { off, tracked, prescribed } inflow = Inflow::off;

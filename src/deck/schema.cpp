@@ -148,10 +148,19 @@ std::vector<KeySpec> make_schema() {
                "grid, ahead: the shock band: unburnt material seeds the refined band only where "
                "-h div v / c exceeds this (disturbed material below it neither draws the band nor "
                "is quiet); unset: all material neither pristine nor quiet seeds it"});
+  s.push_back({"resolution.burn_gradient", Type::number, std::nullopt, false, 0, 100, true, {},
+               "grid, ahead: the burn band: material seeds the refined band where |grad F| h "
+               "exceeds this (the front, burning or not; a uniformly burning region below it is "
+               "disturbed, unless the shock band holds it); unset: where resolution.burn_low < F "
+               "< resolution.burn_high"});
   s.push_back({"resolution.lead_factor", Type::number, std::nullopt, false, 0, 100, true, {},
                "grid, ahead: the band reaches this many times as far as the fastest seed's "
                "signal (c + |v|) runs until the next regularisation, plus h_fine + h_coarse; "
                "unset: 1.5"});
+  s.push_back({"resolution.coarsen_burnt", Type::boolean, std::nullopt, false, 0, 0, false, {},
+               "ahead: true: fully burnt products (F >= resolution.burn_high) are quiet and may be "
+               "coarsened; unset or false: they keep their resolution (coarsened behind a 1D "
+               "detonation they grew noise until a state went unphysical: bench/RESULTS.md)"});
   s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
                "grid, ahead: material with F above it is burning (never quiet) until F "
                "reaches resolution.burn_high; unset: 1e-4"});

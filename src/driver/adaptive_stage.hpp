@@ -78,7 +78,10 @@ struct AdaptiveRegularisation : Stage<D> {
   void regularise(Simulation<D>& sim, bool evaluate) {
     const auto t0 = std::chrono::steady_clock::now();
     auto& p = sim.particles();
-    const coupling::Classified<D> c = coupling::classify(p, pristine, settings);
+    const coupling::Classified<D> c =
+        coupling::classify(p, pristine, settings,
+                           settings.burn_gradient > 0 ? coupling::burn_steepness(p, sim.work().neighbours)
+                                                      : std::vector<double>{});
     const double lead = lead_distance(sim, c);
     const coupling::SeedBand<D> seeds(p, c, lead);
     std::function<bool(const grid::Leaf<D>&)> in_band = [&](const grid::Leaf<D>& leaf) {

@@ -291,6 +291,8 @@ AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunCon
   a.F_low = cfg.burn_low;
   a.shock_indicator = cfg.shock_indicator;
   a.lead_factor = cfg.lead_factor;
+  a.burn_gradient = cfg.burn_gradient;
+  a.coarsen_burnt = cfg.coarsen_burnt;
   a.F_high = cfg.burn_high;
   const Zoning z = cfg.resolution == R::zoned ? Zoning::zoned : cfg.resolution == R::grid ? Zoning::grid : Zoning::ahead;
   auto stage = std::make_unique<AdaptiveRegularisation<D>>(z, cfg.regularise_every, cfg.cfl, a,
