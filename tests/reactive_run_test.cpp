@@ -320,9 +320,9 @@ struct FrontColumn {
     }
     p.record_initial_positions();
   }
-  // Particles shallower than X are shocked (5 GPa), the rest at rest.
-  void shock_to(double X) {
-    for (std::size_t a = 0; a < p.n_real; ++a) p.P[a] = p.x0[a][0] < X ? 5.0 : 0.0;
+  // Particles shallower than X are shocked (P GPa), the rest at rest.
+  void shock_to(double X, double P = 5.0) {
+    for (std::size_t a = 0; a < p.n_real; ++a) p.P[a] = p.x0[a][0] < X ? P : 0.0;
   }
 };
 
@@ -378,6 +378,33 @@ TEST(DetonationFront, AFrontThatStallsOrRunsSlowNeverDetonates) {
   }
   EXPECT_FALSE(f3.detonated());
   EXPECT_TRUE(f3.trajectory().empty());
+}
+
+// The pressure alternative: a front at 0.9 D (below the speed rule's 0.95) carrying 21 GPa
+// from 0.4 mm on (P_CJ 20: a diverging detonation) detonates with front_pressure_fraction =
+// 1, L_run within a window of 0.4 mm; with the fraction unset, or carrying 15 GPa, it does
+// not. The pressure is the largest within a window behind the front.
+TEST(DetonationFront, AFrontAtFullPressureDetonatesBelowTheSpeed) {
+  const double D = 7.0, P_CJ = 20.0, dx = 0.001;
+  auto run = [&](double fraction, double P_late) {
+    FrontColumn col(dx, 2.0);
+    ignis::FrontCriterion c{1.0, 0.95, 0.05, 0.1};
+    c.pressure_fraction = fraction;
+    ignis::DetonationFront front(c, D, 1, P_CJ);
+    for (double t = 0; t < 1.2 / (0.9 * D); t += 2e-5) {
+      const double X = 0.9 * D * t;
+      col.shock_to(X, X < 0.4 ? 5.0 : P_late);
+      front.observe(col.p, t);
+    }
+    return front;
+  };
+  const auto full = run(1.0, 21.0);
+  ASSERT_TRUE(full.detonated());
+  EXPECT_NEAR(full.L_run(), 0.4, 0.05);
+  EXPECT_NEAR(full.trajectory().back().P, 21.0, 1e-12);
+  EXPECT_FALSE(run(0.0, 21.0).detonated());
+  EXPECT_FALSE(run(1.0, 15.0).detonated());
+  EXPECT_EQ(run(0.0, 21.0).trajectory().back().P, 0.0);  // not measured without the rule
 }
 
 TEST(DetonationFront, ASpacingThatDoesNotDivideTheWindowStillGivesTheSpeed) {

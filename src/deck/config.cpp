@@ -235,6 +235,8 @@ RunConfig make_config(const deck::Deck& d, bool distributed) {
   rx.front.speed_fraction = d.number("reaction.front_speed_fraction");
   rx.front.window = d.number("reaction.front_window_mm");
   rx.front.sustain = d.number("reaction.front_sustain_mm");
+  if (d.has("reaction.front_pressure_fraction"))
+    rx.front.pressure_fraction = d.number("reaction.front_pressure_fraction");
   rx.stop_at_detonation = d.boolean("reaction.stop_at_detonation");
 
   auto& dis = c.sph.dissipation;

@@ -214,6 +214,11 @@ std::vector<KeySpec> make_schema() {
                   "front rule: the depth over which the front's speed is taken (mm)", true));
   s.push_back(num("reaction.front_sustain_mm", 0.1, 0, 1e3,
                   "front rule: the depth over which the speed must hold (mm)", true));
+  s.push_back({"reaction.front_pressure_fraction", Type::number, std::nullopt, false, 0, 10, true, {},
+               "front rule: a front carrying this fraction of P_CJ (the largest pressure on the "
+               "axis within front_window_mm behind it) counts as running at detonation, as one "
+               "at front_speed_fraction D_CJ does (a diverging detonation runs below D_CJ); "
+               "unset: the speed alone"});
   s.push_back(num("reaction.L0_mm", 1.0, 0, 1e3, "reference length L0 of f_d (Eq. 5.1, mm)",
                   true));
   s.push_back(choice("dissipation.mode", "static", {"static", "variable", "cullen_dehnen"},

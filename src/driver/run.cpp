@@ -150,8 +150,8 @@ std::string gauge_report(const diagnostics::Gauges& g, const std::vector<double>
 
 // The shock front's trajectory on the axis (detonation_front.hpp): one row per advance.
 std::string front_csv(const DetonationFront& f) {
-  std::string out = "t_us,depth_mm\n";
-  for (const auto& q : f.trajectory()) out += fmt::format("{},{}\n", q.t, q.X);
+  std::string out = "t_us,depth_mm,P_GPa\n";
+  for (const auto& q : f.trajectory()) out += fmt::format("{},{},{}\n", q.t, q.X, q.P);
   return out;
 }
 

@@ -25,7 +25,7 @@ Reaction::Reaction(const ReactionConfig& cfg, const Material& explosive, int mat
       pellet_(material),
       rest_energy_(rest_energy),
       cj_(materials::chapman_jouguet(eos_, rest_energy)),
-      front_(cfg.front, cj_.D, material) {}
+      front_(cfg.front, cj_.D, material, cj_.P) {}
 
 bool Reaction::detonated() const {
   return cfg_.detonation == DetonationRule::front ? front_.detonated() : first_burnt_.detonated;
