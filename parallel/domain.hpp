@@ -196,16 +196,22 @@ class Domain final : public Decomposition<D> {
     if (comm_.any(failed)) throw io::OutputError("cannot rename " + tmp + " to " + path);
   }
 
-  // This rank's share of the particles of a file of write_particles (a contiguous slice;
-  // all of them on one process, which needs no MPI), with the fields of `like`. Throws
-  // io::OutputError when the file is missing, of another checkpoint (tag) or of other fields.
-  static Set read_particles(const Comm& comm, const std::string& path, const Set& like, std::uint64_t tag) {
-    std::ifstream in(path, std::ios::binary);
+  // The header of a file of write_particles, that of the checkpoint `tag`.
+  static FileHeader read_header(std::ifstream& in, const std::string& path, std::uint64_t tag) {
     FileHeader h, expected;
     if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, expected.magic, 8) != 0)
       throw io::OutputError("--restart: cannot read the checkpoint's particles " + path);
     if (h.tag != tag)
       throw io::OutputError("--restart: " + path + " is of another checkpoint (the run was killed while writing it)");
+    return h;
+  }
+
+  // This rank's share of the particles of a file of write_particles (a contiguous slice;
+  // all of them on one process, which needs no MPI), with the fields of `like`. Throws
+  // io::OutputError when the file is missing, of another checkpoint (tag) or of other fields.
+  static Set read_particles(const Comm& comm, const std::string& path, const Set& like, std::uint64_t tag) {
+    std::ifstream in(path, std::ios::binary);
+    const FileHeader h = read_header(in, path, tag);
     Set p = sph::subset(like, {});
     if (record_bytes(h.present, p, Scope::whole) != h.bytes)
       throw io::OutputError("--restart: " + path + " holds other fields than this deck's run");
@@ -226,11 +232,7 @@ class Domain final : public Decomposition<D> {
   // are now (otherwise nothing: the particles then come from read_particles).
   static std::optional<std::string> read_rank_state(const Comm& comm, const std::string& path, std::uint64_t tag) {
     std::ifstream in(path, std::ios::binary);
-    FileHeader h, expected;
-    if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, expected.magic, 8) != 0)
-      throw io::OutputError("--restart: cannot read the checkpoint's particles " + path);
-    if (h.tag != tag)
-      throw io::OutputError("--restart: " + path + " is of another checkpoint (the run was killed while writing it)");
+    const FileHeader h = read_header(in, path, tag);
     if (h.ranks != static_cast<std::uint64_t>(comm.size())) return std::nullopt;
     std::uint64_t span[2];
     in.seekg(static_cast<std::streamoff>(h.states_at + static_cast<std::uint64_t>(comm.rank()) * sizeof(std::uint64_t)));

@@ -28,14 +28,4 @@ echo "killed: $rows gauge rows and $(ls "$work/cut/snapshots" | grep -c '\.h5$')
 
 "$ignis" run "$deck" --restart "$work/cut" "${sets[@]}" 2>/dev/null >/dev/null
 grep -q '"exit": "ok"' "$work/cut/summary.json" || { echo "FAIL: the restart did not end ok"; exit 1; }
-status=0
-compared=0
-while IFS= read -r f; do
-  case "$f" in log.txt | summary.json) continue ;; esac
-  compared=$((compared + 1))
-  cmp -s "$work/whole/$f" "$work/cut/$f" || { echo "FAIL: $f differs"; status=1; }
-done < <(cd "$work/whole" && find . -type f | sed 's|^\./||' | sort)
-[ "$compared" -gt 10 ] || { echo "FAIL: only $compared files compared"; status=1; }
-[ -f "$work/cut/checkpoint.bin" ] && { echo "FAIL: checkpoint left after a complete run"; status=1; }
-[ $status -eq 0 ] && echo "restart: $compared files equal to the uninterrupted run's"
-exit $status
+bash "$(dirname "$0")/same_run_files.sh" "$work/whole" "$work/cut" 10 && echo "restart: files equal to the uninterrupted run's"

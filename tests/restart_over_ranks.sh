@@ -30,14 +30,4 @@ echo "stopped at $(grep -o '"steps": [0-9]*' "$work/cut/summary.json" | head -1)
 
 "${mpirun[@]}" "$ignis" run "$deck" --restart "$work/cut" "${sets[@]}" >/dev/null 2>&1
 grep -q '"exit": "ok"' "$work/cut/summary.json" || { echo "FAIL: the restart did not end ok"; exit 1; }
-status=0
-compared=0
-while IFS= read -r f; do
-  case "$f" in log.txt | summary.json) continue ;; esac
-  compared=$((compared + 1))
-  cmp -s "$work/whole/$f" "$work/cut/$f" || { echo "FAIL: $f differs"; status=1; }
-done < <(cd "$work/whole" && find . -type f | sed 's|^\./||' | sort)
-[ "$compared" -gt 8 ] || { echo "FAIL: only $compared files compared"; status=1; }
-ls "$work/cut"/checkpoint* >/dev/null 2>&1 && { echo "FAIL: checkpoint left after a complete run"; status=1; }
-[ $status -eq 0 ] && echo "restart on 2 ranks: $compared files equal to the uninterrupted run's"
-exit $status
+bash "$(dirname "$0")/same_run_files.sh" "$work/whole" "$work/cut" 8 && echo "restart on 2 ranks: files equal to the uninterrupted run's"
