@@ -1,5 +1,7 @@
-// The brick of cubic trees both forests stand on (forest_p4est.cpp, partition_p4est.cpp):
-// its connectivity, a quadrant's corner in brick units, and the tree at each brick position.
+// The brick of trees both forests stand on (forest_p4est.cpp, partition_p4est.cpp): its
+// connectivity (periodic along the axes asked for: the last tree's far face joins the
+// first's), a quadrant's corner in brick units (unwrapped: the last tree's far corner is at
+// trees[k] along a periodic axis too), and the tree at each brick position.
 // Included after p4est's (or, through p4est_to_p8est.h, p8est's) headers; internal to grid/.
 #pragma once
 #include <array>
@@ -26,12 +28,12 @@ struct Brick {
     if (conn) p4est_connectivity_destroy(conn);
   }
 
-  void build(const std::array<int, P4EST_DIM>& t) {
+  void build(const std::array<int, P4EST_DIM>& t, const std::array<bool, P4EST_DIM>& periodic = {}) {
     trees = t;
 #ifndef P4_TO_P8
-    conn = p4est_connectivity_new_brick(t[0], t[1], 0, 0);
+    conn = p4est_connectivity_new_brick(t[0], t[1], periodic[0], periodic[1]);
 #else
-    conn = p8est_connectivity_new_brick(t[0], t[1], t[2], 0, 0, 0);
+    conn = p8est_connectivity_new_brick(t[0], t[1], t[2], periodic[0], periodic[1], periodic[2]);
 #endif
     std::size_t cells = 1;
     for (int n : t) cells *= static_cast<std::size_t>(n);

@@ -4,6 +4,9 @@
 // in its leaves; its ghost layer (p4est_ghost, full connectivity) names the ranks next to it
 // and their leaves that touch its own. Boundary leaves reach to infinity outwards, so a
 // particle that leaves the box still has an owner (the rank of the nearest boundary leaf).
+// Along a periodic axis the brick is one period, joined end to end by p4est's connectivity:
+// the ghost layer then holds the leaves across the period, a position is wrapped into the
+// period before it is located, and distances are to a box's nearest periodic image.
 // Cells only: the particles are the caller's (parallel/domain.hpp).
 #pragma once
 #include <mpi.h>
@@ -21,20 +24,31 @@ struct Box {
   double distance(const std::array<double, D>& x) const;  // 0 inside
 };
 
+// The periods of a brick: along axis k, 0 (not periodic) or the period's length.
+template <int D>
+using Periods = std::array<double, D>;
+
+// How far x lies from the nearest periodic image of b (0 inside).
+template <int D>
+double periodic_distance(const Box<D>& b, const std::array<double, D>& x, const Periods<D>& period);
+
 template <int D>
 class Partition {
  public:
-  // A brick of trees_per_axis trees of side tree_size from lo, each refined uniformly to
-  // `level`; collective over comm. Throws std::invalid_argument on a bad brick.
-  Partition(MPI_Comm comm, const std::array<double, D>& lo, double tree_size,
-            const std::array<int, D>& trees_per_axis, int level);
+  // A brick of trees_per_axis trees from lo, tree_size[k] long along axis k, each refined
+  // uniformly to `level`, periodic along the axes in `periodic`; collective over comm.
+  // Throws std::invalid_argument on a bad brick.
+  Partition(MPI_Comm comm, const std::array<double, D>& lo, const std::array<double, D>& tree_size,
+            const std::array<int, D>& trees_per_axis, int level, const std::array<bool, D>& periodic = {});
   ~Partition();
   Partition(Partition&&) noexcept;
   Partition& operator=(Partition&&) noexcept;
 
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
+  // The leaves' shortest side, and their periods (0 along an axis that has none).
   double leaf_size() const { return leaf_size_; }
+  const Periods<D>& periods() const { return periods_; }
   // This rank's leaves, in curve order.
   const std::vector<Box<D>>& leaves() const { return leaves_; }
 
@@ -67,6 +81,7 @@ class Partition {
   std::vector<Box<D>> leaves_;
   int rank_ = 0, ranks_ = 1;
   double leaf_size_ = 0;
+  Periods<D> periods_{};
 };
 
 }  // namespace ignis::grid

@@ -47,31 +47,45 @@ double Box<kD>::distance(const std::array<double, kD>& x) const {
 }
 
 template <>
+double periodic_distance<kD>(const Box<kD>& b, const std::array<double, kD>& x, const Periods<kD>& period) {
+  double d2 = 0;
+  for (int k = 0; k < kD; ++k) {
+    auto out = [&](double y) { return std::max({b.lo[k] - y, y - b.hi[k], 0.0}); };
+    double o = out(x[k]);
+    if (period[k] > 0) o = std::min({o, out(x[k] - period[k]), out(x[k] + period[k])});
+    d2 += o * o;
+  }
+  return std::sqrt(d2);
+}
+
+template <>
 struct Partition<kD>::Impl : detail::Brick<kD> {
   p4est_t* forest = nullptr;
-  std::array<double, kD> lo{};
-  double tree_size = 0;
+  std::array<double, kD> lo{}, tree_size{};
+  std::array<bool, kD> periodic{};
   int level = 0;
 
   ~Impl() {
     if (forest) p4est_destroy(forest);
   }
-  // The leaf's box; a leaf on the brick's outer face reaches to infinity through it.
+  // The leaf's box; a leaf on the brick's outer face reaches to infinity through it, unless
+  // the face is periodic.
   Box<kD> box(p4est_topidx_t t, const p4est_quadrant_t* q) const {
     const auto v = corner(t, q);
     const double cells = std::ldexp(1.0, level);
-    const double leaf = std::ldexp(tree_size, -level);
+    constexpr double inf = std::numeric_limits<double>::infinity();
     Box<kD> b;
     for (int k = 0; k < kD; ++k) {
+      const double leaf = std::ldexp(tree_size[k], -level);
       const long g = std::lround(v[k] * cells);  // the leaf's index along axis k
-      b.lo[k] = g == 0 ? -std::numeric_limits<double>::infinity() : lo[k] + leaf * static_cast<double>(g);
-      b.hi[k] = g + 1 == static_cast<long>(trees[k]) * std::lround(cells)
-                    ? std::numeric_limits<double>::infinity()
-                    : lo[k] + leaf * static_cast<double>(g + 1);
+      const bool first = g == 0, last = g + 1 == static_cast<long>(trees[k]) * std::lround(cells);
+      b.lo[k] = first && !periodic[k] ? -inf : lo[k] + leaf * static_cast<double>(g);
+      b.hi[k] = last && !periodic[k] ? inf : lo[k] + leaf * static_cast<double>(g + 1);
     }
     return b;
   }
-  // The tree and the leaf (at the partition's level) holding x, clamped into the brick.
+  // The tree and the leaf (at the partition's level) holding x, wrapped into the period
+  // along a periodic axis, clamped into the brick along the others.
   std::pair<p4est_topidx_t, p4est_quadrant_t> locate(const std::array<double, kD>& x) const {
     p4est_quadrant_t q;
     std::memset(&q, 0, sizeof q);
@@ -80,7 +94,8 @@ struct Partition<kD>::Impl : detail::Brick<kD> {
     std::size_t index = 0;
     std::array<p4est_qcoord_t, kD> c{};
     for (int k = kD - 1; k >= 0; --k) {
-      const double u = (x[k] - lo[k]) / tree_size;  // in trees
+      double u = (x[k] - lo[k]) / tree_size[k];  // in trees
+      if (periodic[k] && std::isfinite(u)) u -= static_cast<double>(trees[k]) * std::floor(u / trees[k]);
       const long total = static_cast<long>(trees[k]) * cells;
       long g = std::isfinite(u) ? static_cast<long>(std::floor(u * static_cast<double>(cells)))
                                 : (u > 0 ? total - 1 : 0);
@@ -101,11 +116,11 @@ template <>
 void Partition<kD>::refresh();
 
 template <>
-Partition<kD>::Partition(MPI_Comm comm, const std::array<double, kD>& lo, double tree_size,
-                         const std::array<int, kD>& trees, int level)
+Partition<kD>::Partition(MPI_Comm comm, const std::array<double, kD>& lo, const std::array<double, kD>& tree_size,
+                         const std::array<int, kD>& trees, int level, const std::array<bool, kD>& periodic)
     : impl_(std::make_unique<Impl>()) {
-  bool ok = tree_size > 0 && level >= 0 && level <= 20;
-  for (int t : trees) ok = ok && t >= 1;
+  bool ok = level >= 0 && level <= 20;
+  for (int k = 0; k < kD; ++k) ok = ok && trees[k] >= 1 && tree_size[k] > 0;
   if (!ok)
     throw std::invalid_argument("grid::Partition: needs tree_size > 0, trees >= 1 per axis, 0 <= level <= 20");
   ensure_p4est();
@@ -113,9 +128,14 @@ Partition<kD>::Partition(MPI_Comm comm, const std::array<double, kD>& lo, double
   MPI_Comm_size(comm, &ranks_);
   impl_->lo = lo;
   impl_->tree_size = tree_size;
+  impl_->periodic = periodic;
   impl_->level = level;
-  leaf_size_ = std::ldexp(tree_size, -level);
-  impl_->build(trees);
+  leaf_size_ = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kD; ++k) {
+    leaf_size_ = std::min(leaf_size_, std::ldexp(tree_size[k], -level));
+    periods_[k] = periodic[k] ? tree_size[k] * trees[k] : 0.0;
+  }
+  impl_->build(trees, periodic);
   impl_->forest = p4est_new_ext(comm, impl_->conn, 0, level, 1, sizeof(int), nullptr, nullptr);
   refresh();
 }

@@ -14,6 +14,11 @@
 //
 // Every exchange goes to the ranks next to this one only, except a migration after a
 // repartition, where a particle may go to any rank (MPI_Alltoallv).
+//
+// Along a periodic axis the partition is periodic too (grid/partition.hpp), and distances are
+// to a leaf's nearest periodic image. A halo copy keeps its owner's position: the rank makes
+// its periodic images as it makes those of its own particles (sph::make_ghosts), so a
+// particle across the period arrives once, however many of its images the rank needs.
 #pragma once
 #include <mpi.h>
 
@@ -85,18 +90,20 @@ class Domain final : public Decomposition<D> {
   using Point = std::array<double, D>;
 
   // `lo`, `hi`: the box the partition's brick covers (particles outside it belong to the
-  // nearest boundary leaf); `reach`: the kernel's largest support over the run so far.
-  // `imbalance`: a migration repartitions when the heaviest rank's weight exceeds the mean
-  // by more than this fraction. Collective.
+  // nearest boundary leaf), along a periodic axis the period; `reach`: the kernel's largest
+  // support over the run so far. `imbalance`: a migration repartitions when the heaviest
+  // rank's weight exceeds the mean by more than this fraction. Collective.
   Domain(Comm comm, const Point& lo, const Point& hi, double reach, double imbalance,
-         const Weights& weights = {})
-      : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance), weights_(weights) {
+         const Weights& weights = {}, const std::array<bool, D>& periodic = {})
+      : comm_(comm), lo_(lo), hi_(hi), imbalance_(imbalance), weights_(weights), periodic_(periodic) {
     build(reach);
   }
 
-  // The decomposition of a checkpoint (archive()) on as many ranks as wrote it. Collective.
-  Domain(Comm comm, io::Archive& a, double imbalance, const Weights& weights)
-      : comm_(comm), imbalance_(imbalance), weights_(weights) {
+  // The decomposition of a checkpoint (archive()) on as many ranks as wrote it, with the
+  // scene's periodic axes. Collective.
+  Domain(Comm comm, io::Archive& a, double imbalance, const Weights& weights,
+         const std::array<bool, D>& periodic = {})
+      : comm_(comm), imbalance_(imbalance), weights_(weights), periodic_(periodic) {
     archive(a);
   }
 
@@ -343,19 +350,26 @@ class Domain final : public Decomposition<D> {
     return static_cast<int>(std::lround(100.0 * w));
   }
 
+  // Trees about as wide as the box's narrowest side, refined to leaves of at least `cut`.
+  // Along a periodic axis a whole number of trees spans the period; a period narrower than
+  // `cut` is one leaf wide (a particle's neighbours across it are then in its own leaf row).
   void build(double reach) {
     reach_ = reach;
     skin_ = 0.5 * reach;
     const double cut = reach_ + 2.0 * skin_;
-    // Cubic trees about as wide as the box's narrowest side, refined to leaves of `cut`.
     double narrow = std::numeric_limits<double>::infinity();
     for (int k = 0; k < D; ++k) narrow = std::min(narrow, std::max(hi_[k] - lo_[k], cut));
     const int level = std::clamp(static_cast<int>(std::floor(std::log2(narrow / cut))), 0, 12);
     const double tree = std::ldexp(cut, level);
     std::array<int, D> trees{};
-    for (int k = 0; k < D; ++k)
-      trees[k] = std::max(1, static_cast<int>(std::ceil((hi_[k] - lo_[k]) / tree)));
-    partition_ = std::make_unique<grid::Partition<D>>(comm_.get(), lo_, tree, trees, level);
+    Point size{};
+    for (int k = 0; k < D; ++k) {
+      const double extent = hi_[k] - lo_[k];
+      trees[k] = periodic_[k] ? std::max(1, static_cast<int>(std::floor(extent / tree)))
+                              : std::max(1, static_cast<int>(std::ceil(extent / tree)));
+      size[k] = periodic_[k] ? extent / trees[k] : tree;
+    }
+    partition_ = std::make_unique<grid::Partition<D>>(comm_.get(), lo_, size, trees, level, periodic_);
     neighbours_ = partition_->neighbours();
     index_mirrors();
   }
@@ -370,20 +384,31 @@ class Domain final : public Decomposition<D> {
     index_mirrors();
   }
 
+  // Whether two leaves touch (across a period too).
+  bool touch(const grid::Box<D>& a, const grid::Box<D>& b) const {
+    const double tol = 1e-9 * partition_->leaf_size();
+    const auto& period = partition_->periods();
+    bool all = true;
+    for (int k = 0; k < D && all; ++k) {
+      auto meets = [&](double shift) { return b.lo[k] + shift <= a.hi[k] + tol && a.lo[k] <= b.hi[k] + shift + tol; };
+      all = meets(0.0) || (period[k] > 0 && (meets(period[k]) || meets(-period[k])));
+    }
+    return all;
+  }
+  double distance(const grid::Box<D>& b, const Point& x) const {
+    return grid::periodic_distance<D>(b, x, partition_->periods());
+  }
+
   // Per local leaf, the neighbours' leaves that touch it.
   void index_mirrors() {
     adjacent_.assign(partition_->leaves().size(), {});
     mirror_boxes_.clear();
-    const double tol = 1e-9 * partition_->leaf_size();
     for (std::uint32_t i = 0; i < neighbours_.size(); ++i)
       for (std::uint32_t m : neighbours_[i].mirrors) {
         const grid::Box<D>& own = partition_->leaves()[m];
         mirror_boxes_.push_back(own);
-        for (const auto& g : neighbours_[i].ghosts) {
-          bool touch = true;
-          for (int k = 0; k < D; ++k) touch = touch && g.lo[k] <= own.hi[k] + tol && own.lo[k] <= g.hi[k] + tol;
-          if (touch) adjacent_[m].push_back({i, g});
-        }
+        for (const auto& g : neighbours_[i].ghosts)
+          if (touch(own, g)) adjacent_[m].push_back({i, g});
       }
   }
 
@@ -392,7 +417,7 @@ class Domain final : public Decomposition<D> {
   double stray(const Point& x) const {
     if (partition_->local_leaf(x) >= 0) return 0.0;
     double d = std::numeric_limits<double>::infinity();
-    for (const auto& b : mirror_boxes_) d = std::min(d, b.distance(x));
+    for (const auto& b : mirror_boxes_) d = std::min(d, distance(b, x));
     return d;
   }
 
@@ -414,7 +439,7 @@ class Domain final : public Decomposition<D> {
     const double cut = reach_ + skin_;
     std::vector<std::uint32_t> last(pl.ranks.size(), std::numeric_limits<std::uint32_t>::max());
     auto offer = [&](std::uint32_t a, std::uint32_t i, const grid::Box<D>& box, const Point& x) {
-      if (last[i] != a && box.distance(x) < cut) {
+      if (last[i] != a && distance(box, x) < cut) {
         pl.send[i].push_back(a);
         last[i] = a;
       }
@@ -591,6 +616,7 @@ class Domain final : public Decomposition<D> {
   Point lo_, hi_;
   double imbalance_, reach_ = 0, skin_ = 0;
   Weights weights_;
+  std::array<bool, D> periodic_{};
   std::unique_ptr<grid::Partition<D>> partition_;
   std::vector<typename grid::Partition<D>::Neighbour> neighbours_;
   std::vector<std::vector<Adjacent>> adjacent_;

@@ -1,7 +1,8 @@
 // The distributed run (parallel/domain.hpp) under mpirun -np 1 and -np 2: the halo holds
 // every particle within the kernel's reach of a rank's own while particles cross rank
-// boundaries, the partition balances its weights, and a 2D and a 3D flyer run over the
-// ranks give the serial run's gauges, burn and conservation to round-off.
+// boundaries (and periodic ones), the partition balances its weights, and 2D and 3D runs
+// over the ranks (flyers, a periodic slice, Sedov's periodic box) give the serial run's
+// gauges, burn, state and conservation to round-off.
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <omp.h>
@@ -13,8 +14,10 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "parallel/domain.hpp"
+#include "particles/ghosts.hpp"
 #include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
 #include "src/diagnostics/gauges.hpp"
@@ -116,6 +119,68 @@ TEST(Halo, HoldsEveryParticleWithinReachWhileParticlesCrossRanks) {
     EXPECT_GT(d.stats().migrations, 2) << "the shear should have moved particles across";
   }
   EXPECT_EQ(migrations, d.stats().migrations);
+}
+
+// The same over a box periodic along both axes, the columns sliding along y through its
+// end: on two ranks the curve splits the box across y, so the ranks meet directly and across
+// the period, particles migrate both ways, and along x each rank is its own neighbour.
+// After every fill the rank makes its periodic images (sph::make_ghosts, as a step does);
+// every particle's image within reach of one of the rank's own must then be among its real,
+// halo or image entries, at that image's position. Exact: positions are compared as the
+// sums the images are made of (reach is far below L / 2, so one image of each is near).
+TEST(Halo, HoldsEveryImageWithinReachAcrossPeriodicAxes) {
+  const int n = 40;
+  const double dx = 0.01, L = n * dx, h = 1.5 * dx, reach = 2.0 * h;
+  sph::ParticleSet<2> p = sheared_lattice(n, dx, 0.0);
+  for (std::size_t a = 0; a < p.size(); ++a) p.v[a] = {0.0, p.x[a][0]};
+  const std::size_t total = p.size();
+  sph::Boundaries<2> bc;
+  bc.periodic = {{0, 0.0, L}, {1, 0.0, L}};
+  parallel::Domain<2> d(world(), {0.0, 0.0}, {L, L}, reach * 1.05, 0.1, {}, {true, true});
+  d.distribute(p);
+  const double dt = 0.3 * h / L;
+  auto nearest_image = [&](double u) { return u - L * std::floor(u / L + 0.5); };
+  sph::Rates<2> r;
+  bool through_the_end = false, across_the_period = false;
+  for (int step = 0; step < 100; ++step) {
+    r.dv.assign(p.n_real, sph::Vec<2>::Zero());
+    r.dx = std::vector<sph::Vec<2>>(p.v.begin(), p.v.begin() + static_cast<long>(p.n_real));
+    if (d.must_migrate(p, r, dt, 1000)) d.migrate(p);
+    p.drop_ghosts();
+    d.fill(p);
+    for (std::size_t k = p.n_real; k < p.n_sources(); ++k)
+      for (std::size_t a = 0; a < p.n_real && !across_the_period; ++a)
+        across_the_period = std::abs(p.x[k][1] - p.x[a][1]) > 0.5 * L && std::abs(nearest_image(p.x[k][1] - p.x[a][1])) < reach;
+    sph::make_ghosts(p, bc, reach);
+    const auto all = gather(p);
+    ASSERT_EQ(all.size(), total);
+    std::set<std::uint64_t> ids;
+    for (const auto& q : all) ids.insert(q.id);
+    ASSERT_EQ(ids.size(), total) << "a particle is on two ranks, or lost";
+    std::set<std::tuple<std::uint64_t, double, double>> held;
+    for (std::size_t k = 0; k < p.size(); ++k) held.insert({p.id[k], p.x[k][0], p.x[k][1]});
+    std::size_t missing = 0;
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      for (const auto& q : all) {
+        const double ux = nearest_image(q.x - p.x[a][0]), uy = nearest_image(q.y - p.x[a][1]);
+        if (std::hypot(ux, uy) >= reach) continue;
+        const double sx = std::round((p.x[a][0] + ux - q.x) / L) * L, sy = std::round((p.x[a][1] + uy - q.y) / L) * L;
+        if (!held.count({q.id, q.x + sx, q.y + sy})) ++missing;
+      }
+    ASSERT_EQ(missing, 0u) << "step " << step;
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      p.x[a] += dt * p.v[a];
+      if (p.x[a][1] >= L) {
+        p.x[a][1] -= L;
+        through_the_end = true;
+      }
+    }
+  }
+  EXPECT_TRUE(world().any(through_the_end)) << "the right columns should have slid through the box's end";
+  if (world().distributed()) {
+    EXPECT_TRUE(across_the_period) << "the ranks should meet across the period";
+    EXPECT_GT(d.stats().migrations, 2);
+  }
 }
 
 // The partition's balance: a lattice twice as dense in its left half (by weight: every
@@ -291,9 +356,21 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
   expect_same(serial, run<3>(deck, world(), true, true));
 }
 
-// Every rank's real particles by id: position, velocity and energy.
+// The flyer and pellet as a periodic slice, 1.2 mm along y and 0.375 mm along x: the curve
+// splits it across y, so the ranks meet directly and across the period. A missing image
+// would free the slice's sides, whose density falls by a third and whose gauges move by
+// far more than the tolerance.
+TEST(DistributedRun, PeriodicSliceGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_periodic",
+                                      {"domain.transverse=periodic", "domain.symmetry=full", "pellet.width_mm=1.2",
+                                       "pellet.length_mm=0.3", "flyer.width_um=1200", "time.end_us=0.05"});
+  const auto serial = run<2>(deck, {}, false);
+  expect_same(serial, run<2>(deck, world(), true, true));
+}
+
+// Every rank's real particles by id: position, velocity, energy and density.
 template <int D>
-std::map<std::uint64_t, std::array<double, 2 * D + 1>> state_by_id(const Simulation<D>& sim) {
+std::map<std::uint64_t, std::array<double, 2 * D + 2>> state_by_id(const Simulation<D>& sim) {
   const auto& p = sim.particles();
   std::vector<double> mine;
   for (std::size_t a = 0; a < p.n_real; ++a) {
@@ -301,6 +378,7 @@ std::map<std::uint64_t, std::array<double, 2 * D + 1>> state_by_id(const Simulat
     for (int k = 0; k < D; ++k) mine.push_back(p.x[a][k]);
     for (int k = 0; k < D; ++k) mine.push_back(p.v[a][k]);
     mine.push_back(p.e[a]);
+    mine.push_back(p.rho[a]);
   }
   const auto& c = sim.comm();
   std::vector<double> all = mine;
@@ -312,13 +390,61 @@ std::map<std::uint64_t, std::array<double, 2 * D + 1>> state_by_id(const Simulat
     all.resize(static_cast<std::size_t>(at[c.size()]));
     MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, c.get());
   }
-  std::map<std::uint64_t, std::array<double, 2 * D + 1>> out;
-  for (std::size_t i = 0; i < all.size(); i += 2 * D + 2) {
-    std::array<double, 2 * D + 1> s{};
-    for (int k = 0; k < 2 * D + 1; ++k) s[k] = all[i + 1 + k];
+  std::map<std::uint64_t, std::array<double, 2 * D + 2>> out;
+  for (std::size_t i = 0; i < all.size(); i += 2 * D + 3) {
+    std::array<double, 2 * D + 2> s{};
+    for (int k = 0; k < 2 * D + 2; ++k) s[k] = all[i + 1 + k];
     out[static_cast<std::uint64_t>(all[i])] = s;
   }
   return out;
+}
+
+// Sedov's blast in the periodic box [-0.5, 0.5]^3 on a 20^3 lattice, over the ranks against
+// one process: the box is 2 x 2 x 2 leaves (of at least the kernel's reach and two skins,
+// 0.3), the curve splits it across z, so the ranks meet directly and across the
+// period, and along x and y each is its own neighbour. Every particle's position, velocity,
+// energy and density to 1e-9 of their scales (round-off, as in expect_same); a missing
+// image would leave a face particle a quarter of its density short.
+TEST(DistributedRun, PeriodicBoxGivesTheSerialState) {
+  const auto deck = deck::Deck::parse(R"(
+threads = 1
+[scene]
+kind = "sedov_3d"
+[gas]
+dx = 0.05
+domain = "box"
+[resolution]
+h_over_dx = 1.45
+h_max_ratio = 4
+[sph]
+skip_rest = false
+[time]
+end_us = 0.01
+first_dt_us = 1e-6
+dt_growth = 1.1
+[output]
+snapshots = false
+)", "distributed_periodic_box");
+  const RunConfig cfg = make_config(deck, true);
+  auto run_on = [&](parallel::Comm c) {
+    ParallelSettings par = cfg.parallel;
+    par.decompose_one_rank = c.get() == MPI_COMM_WORLD;
+    const SceneShare part = par.decompose_one_rank ? SceneShare{c.rank(), c.size()} : SceneShare{};
+    Simulation<3> sim(make_scene<3>(cfg, part), cfg.sph, step_settings(cfg), cfg.reaction, c, par);
+    sim.run_until(cfg.t_end);
+    return std::make_pair(sim.steps(), state_by_id(sim));
+  };
+  const auto [steps_1, serial] = run_on({});
+  const auto [steps_n, ranks] = run_on(world());
+  EXPECT_EQ(steps_1, steps_n);
+  ASSERT_EQ(serial.size(), ranks.size());
+  std::array<double, 8> scale{};
+  for (const auto& [id, s] : serial)
+    for (int k = 0; k < 8; ++k) scale[k] = std::max(scale[k], std::abs(s[k]));
+  for (const auto& [id, s] : serial) {
+    const auto& t = ranks.at(id);
+    for (int k = 0; k < 8; ++k) ASSERT_NEAR(s[k], t[k], 1e-9 * scale[k]) << "id " << id << " entry " << k;
+  }
 }
 
 // A checkpoint of a run over the ranks, taken halfway, continued on as many ranks and on

@@ -236,7 +236,7 @@ class Simulation {
         if (auto state = split ? parallel::Domain<D>::read_rank_state(comm_, file, tag) : std::nullopt) {
           io::Archive r = io::Archive::loading(std::move(*state));
           r & scene_.particles & work_;
-          auto d = std::make_unique<parallel::Domain<D>>(comm_, r, par_.imbalance, weights());
+          auto d = std::make_unique<parallel::Domain<D>>(comm_, r, par_.imbalance, weights(), periodic_axes());
           work_.halo = d.get();
           domain_ = std::move(d);
           n_total_ = count_all();
@@ -350,8 +350,6 @@ class Simulation {
           "a 1D run is not distributed (its 10^3-10^4 particles run in seconds on one core): "
           "run it on one rank, and spread a 1D study's cases with ignis sweep --jobs or --launcher");
     } else {
-      if (!scene_.boundaries.periodic.empty())
-        throw std::invalid_argument("a distributed run has no periodic directions yet: run this scene on one rank");
       auto& p = scene_.particles;
       std::array<double, D> lo, hi;
       double h_max = 0;
@@ -376,12 +374,22 @@ class Simulation {
         hi[k] = up[k];
       }
       h_max = -down[D];
-      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance, weights());
+      for (const auto& per : scene_.boundaries.periodic) {
+        lo[per.axis] = per.lo;
+        hi[per.axis] = per.hi;
+      }
+      auto d = std::make_unique<parallel::Domain<D>>(comm_, lo, hi, 2.0 * h_max * 1.05, par_.imbalance, weights(),
+                                                     periodic_axes());
       d->distribute(p, whole);
       work_.halo = d.get();
       work_.sort_interval = 0;  // the migrations reorder
       domain_ = std::move(d);
     }
+  }
+  std::array<bool, D> periodic_axes() const {
+    std::array<bool, D> on{};
+    for (const auto& per : scene_.boundaries.periodic) on[per.axis] = true;
+    return on;
   }
   parallel::Weights weights() const {
     return {prm_.skip_rest ? par_.weight_at_rest : 1.0, par_.weight_burning};
