@@ -51,8 +51,9 @@ add_library(ignis_grid STATIC grid/p4est_session.cpp grid/forest_1d.cpp grid/for
   grid/forest_p8est.cpp grid/partition_p4est.cpp grid/partition_p8est.cpp)
 target_include_directories(ignis_grid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ignis_grid PUBLIC ignis::p4est MPI::MPI_C)
-# p4est's headers include mpi.h; its C++ bindings would need libmpi_cxx.
-target_compile_definitions(ignis_grid PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+# p4est's headers and grid/partition.hpp include mpi.h; its C++ bindings would need
+# libmpi_cxx (for every target that includes them).
+target_compile_definitions(ignis_grid PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
 add_library(ignis_coupling STATIC coupling/petsc_context.cpp coupling/h_field.cpp)
 target_include_directories(ignis_coupling PUBLIC ${PROJECT_SOURCE_DIR})

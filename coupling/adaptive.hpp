@@ -36,11 +36,19 @@
 // coarsened only if pristine or quiet. No shocked or burning particle is ever remapped, and
 // released material is never refined again (a released Kapton flyer coarsened and refined
 // as waves crossed it grew a tensile instability at the seam, 1D, 200 um at 1.5 km/s).
+//
+// In a distributed run (Sharing) every rank builds the same forest over the whole scene (the
+// extents and each pass's tags reduced over the ranks), agrees per leaf on what to remap (its
+// particles' counts and kinds reduced), and makes the new sites it owns from its own old
+// particles and those of its halo that are remapped: an old particle's weights are the same
+// on every rank that sees it (the same sites around it), so each rank's sites take exactly
+// their shares, and mass, momentum, energy and m F are conserved over the ranks.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -50,6 +58,7 @@
 #include "coupling/transfer.hpp"
 #include "grid/binning.hpp"
 #include "grid/forest.hpp"
+#include "parallel/comm.hpp"
 #include "particles/kernel.hpp"
 #include "particles/neighbours.hpp"
 #include "particles/particle_set.hpp"
@@ -81,22 +90,42 @@ struct PristineState {
   std::vector<double> rho, e;
 };
 
+// Over the ranks of `comm`: a rank may hold none of a material.
 template <int D>
-PristineState pristine_state_of(const sph::ParticleSet<D>& p) {
+PristineState pristine_state_of(const sph::ParticleSet<D>& p, const parallel::Comm& comm = {}) {
   PristineState s;
+  constexpr double none = -std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < p.n_real; ++a) {
     const auto k = static_cast<std::size_t>(p.material[a]);
     if (k >= s.rho.size()) {
-      s.rho.resize(k + 1, -1.0);
-      s.e.resize(k + 1, 0.0);
+      s.rho.resize(k + 1, none);
+      s.e.resize(k + 1, none);
     }
-    if (s.rho[k] < 0) {
+    if (s.rho[k] == none) {
       s.rho[k] = p.rho[a];
       s.e[k] = p.e[a];
     }
   }
+  const auto materials = static_cast<std::size_t>(comm.max(static_cast<long>(s.rho.size())));
+  s.rho.resize(materials, none);
+  s.e.resize(materials, none);
+  comm.max(s.rho);
+  comm.max(s.e);
+  for (std::size_t k = 0; k < materials; ++k)
+    if (s.rho[k] == none) s.rho[k] = -1.0, s.e[k] = 0.0;  // no particle of it anywhere
   return s;
 }
+
+// A distributed run's share of a regularisation: the ranks that take part, which new sites
+// are this rank's (null: all of them, one process), and how the particle set takes its halo
+// after its real particles (p.n_halo of them, no images), called on every rank when
+// something is remapped.
+template <int D>
+struct Sharing {
+  parallel::Comm comm;
+  std::function<bool(const sph::Vec<D>&)> owns;
+  std::function<void()> fill_halo;
+};
 
 enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet, disturbed };
 
@@ -219,31 +248,37 @@ class SeedBand {
 };
 
 // A forest over p's real particles (whole trees of the coarsest leaf side, aligned on the
-// origin), its leaves refined to the finest level wherever `in_band` says so.
+// origin), its leaves refined to the finest level wherever `in_band` says so on some rank
+// of `comm` (the same forest on each).
 template <int D>
 grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s,
-                            const std::function<bool(const grid::Leaf<D>&)>& in_band) {
+                            const std::function<bool(const grid::Leaf<D>&)>& in_band,
+                            const parallel::Comm& comm = {}) {
   const double tree = s.tree_size();
+  std::vector<double> low(D, std::numeric_limits<double>::infinity()), high(D, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < p.n_real; ++i)
+    for (int d = 0; d < D; ++d) {
+      low[d] = std::min(low[d], p.x[i][d]);
+      high[d] = std::max(high[d], p.x[i][d]);
+    }
+  comm.min(low);
+  comm.max(high);
   std::array<double, D> lo;
   std::array<int, D> trees;
   for (int d = 0; d < D; ++d) {
-    double a = p.x[0][d], b = p.x[0][d];
-    for (std::size_t i = 0; i < p.n_real; ++i) {
-      a = std::min(a, p.x[i][d]);
-      b = std::max(b, p.x[i][d]);
-    }
-    lo[d] = std::floor(a / tree) * tree;
-    trees[d] = static_cast<int>(std::floor((b - lo[d]) / tree)) + 1;
+    lo[d] = std::floor(low[d] / tree) * tree;
+    trees[d] = static_cast<int>(std::floor((high[d] - lo[d]) / tree)) + 1;
   }
   grid::Forest<D> f(lo, tree, trees, 0, s.levels);
   for (int pass = 0; pass < s.levels; ++pass) {
+    std::vector<double> tagged(f.size(), 0.0);
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (f.leaf(k).level < s.levels && in_band(f.leaf(k))) tagged[k] = 1.0;
+    comm.max(tagged);
     std::vector<int> tags(f.size(), 0);
     bool any = false;
     for (std::size_t k = 0; k < f.size(); ++k)
-      if (f.leaf(k).level < s.levels && in_band(f.leaf(k))) {
-        tags[k] = 1;
-        any = true;
-      }
+      if (tagged[k] > 0) tags[k] = 1, any = true;
     if (!any) break;
     f.adapt(tags);
   }
@@ -261,29 +296,39 @@ struct AdaptReport {
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
 // particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
 // was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
+// The report's figures are over all ranks of `share` (collective).
 template <int D>
-AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
-                          const Classified<D>& c, const AdaptSettings& s, const std::vector<double>& spacing = {}) {
+AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, const Classified<D>& c,
+                          const AdaptSettings& s, const std::vector<double>& spacing = {},
+                          const Sharing<D>& share = {}) {
+  const parallel::Comm& comm = share.comm;
   AdaptReport r;
-  r.before = p.n_real;
+  r.before = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));
   r.leaves = f.size();
   const grid::Bins bins = grid::bin_points<D>(f, points_of(p));
-  // Per leaf: 0 kept, 1 remapped; a leaf may be remapped when all its material is pristine
-  // or quiet (mode d: always).
-  std::vector<std::uint8_t> remap(f.size(), 0), allowed(f.size(), 1);
+  // Per leaf, over the ranks: how many particles, whether one's spacing is not the leaf's,
+  // whether all may go the leaf's way (pristine or quiet; mode d: always).
+  std::vector<double> count(f.size()), mismatch(f.size(), 0.0), allowed(f.size(), 1.0);
+  long stranded = 0;
   for (std::size_t k = 0; k < f.size(); ++k) {
     const int level = f.leaf(k).level;
-    bool mismatch = false;
+    count[k] = static_cast<double>(bins.count(k));
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
-      mismatch = mismatch || c.level[a] != level;
+      if (c.level[a] != level) mismatch[k] = 1.0;
       const bool pristine = c.kind[a] == Kind::pristine_at_rest || c.kind[a] == Kind::pristine_moving;
       const bool may = c.level[a] < level ? pristine : c.level[a] > level ? pristine || c.kind[a] == Kind::quiet : true;
-      allowed[k] = allowed[k] && (s.remap_all || may);
-      r.stranded += !pristine && c.level[a] < level;
+      if (!s.remap_all && !may) allowed[k] = 0.0;
+      stranded += !pristine && c.level[a] < level;
     }
-    remap[k] = bins.count(k) > 0 && allowed[k] && (s.remap_all || mismatch);
   }
+  comm.sum(count);
+  comm.max(mismatch);
+  comm.min(allowed);
+  r.stranded = static_cast<std::size_t>(comm.sum(stranded));
+  std::vector<double> remap(f.size(), 0.0);
+  for (std::size_t k = 0; k < f.size(); ++k)
+    remap[k] = count[k] > 0 && allowed[k] > 0 && (s.remap_all || mismatch[k] > 0) ? 1.0 : 0.0;
   // A remapped particle's cell may reach into leaves that hold no particle of their own (a
   // coarse cell over several fine leaves): they are remapped with it, or its material would
   // crowd into its own leaf's sites (masses 2 m, 1D). A leaf with particles of its own is
@@ -291,7 +336,7 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
   // at each regularisation, a chain along the burnt products that smeared the CJ state:
   // +5 % at the sonic point, 1D). Every leaf is a union of cells of the finest leaves'
   // lattice, so probing the centre of each such cell the particle's cell overlaps finds them
-  // all; a cell inside its own leaf needs no probe.
+  // all; a cell inside its own leaf needs no probe. Each rank probes from its own particles.
   const double fine_leaf = s.per_leaf * s.fine_spacing;
   std::array<double, D> lo_f, hi_f;
   for (int d = 0; d < D; ++d) {
@@ -303,29 +348,26 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
       lo_f[d] = std::min(lo_f[d], leaf.lo[d]);
       hi_f[d] = std::max(hi_f[d], leaf.lo[d] + leaf.size);
     }
-  std::vector<std::uint32_t> todo;
-  for (std::size_t k = 0; k < f.size(); ++k)
-    if (remap[k]) todo.push_back(static_cast<std::uint32_t>(k));
-  while (!todo.empty()) {
-    const std::uint32_t k = todo.back();
-    todo.pop_back();
+  std::vector<double> filled = remap;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (remap[k] == 0) continue;
     const auto& own = f.leaf(k);
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
       const double half = 0.5 * std::pow(p.m[a] / p.rho[a], 1.0 / D);
       std::array<long, D> c0, n;
       bool inside_own = true;
-      long count = 1;
+      long cells = 1;
       for (int d = 0; d < D; ++d) {
         inside_own = inside_own && p.x[a][d] - half >= own.lo[d] && p.x[a][d] + half <= own.lo[d] + own.size;
         // The cells the cube overlaps with positive volume: one that a face only touches (the
         // aligned lattices' rule) is not one of them, to round-off.
         c0[d] = static_cast<long>(std::floor((p.x[a][d] - half - lo_f[d]) / fine_leaf + 1e-9));
         n[d] = static_cast<long>(std::ceil((p.x[a][d] + half - lo_f[d]) / fine_leaf - 1e-9)) - c0[d];
-        count *= n[d];
+        cells *= n[d];
       }
       if (inside_own) continue;
-      for (long q = 0; q < count; ++q) {
+      for (long q = 0; q < cells; ++q) {
         std::array<double, D> x;
         bool inside = true;
         for (long d = 0, rest = q; d < D; rest /= n[d], ++d) {
@@ -334,34 +376,63 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
         }
         if (!inside) continue;
         const std::size_t j = f.locate(x);
-        if (remap[j] || bins.count(j) > 0) continue;
-        remap[j] = 1;  // empty: it holds no particle to probe further
-        ++r.filled;
+        if (count[j] == 0) filled[j] = 1.0;  // empty: it holds no particle to probe further
       }
     }
   }
+  comm.max(filled);
+  for (std::size_t k = 0; k < f.size(); ++k) r.filled += filled[k] > 0 && remap[k] == 0;
+  remap = std::move(filled);
   std::vector<std::uint32_t> kept, remapped, remapped_leaves;
   for (std::size_t k = 0; k < f.size(); ++k) {
-    auto& to = remap[k] ? remapped : kept;
+    auto& to = remap[k] > 0 ? remapped : kept;
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) to.push_back(bins.order[i]);
-    if (remap[k]) remapped_leaves.push_back(static_cast<std::uint32_t>(k));
+    if (remap[k] > 0) remapped_leaves.push_back(static_cast<std::uint32_t>(k));
   }
   r.remapped_leaves = remapped_leaves.size();
-  r.remapped = remapped.size();
-  if (remapped.empty()) {
-    r.after = p.n_real;
+  r.remapped = static_cast<std::size_t>(comm.sum(static_cast<long>(remapped.size())));
+  if (r.remapped == 0) {
+    r.after = r.before;
     return r;
   }
+  // The old particles: this rank's remapped ones, then those of its halo in remapped leaves.
+  if (share.fill_halo) share.fill_halo();
+  const std::size_t own_old = remapped.size();
+  for (std::size_t a = p.n_real; a < p.n_real + p.n_halo; ++a) {
+    std::array<double, D> x;
+    for (int d = 0; d < D; ++d) x[d] = p.x[a][d];
+    bool inside = true;
+    for (int d = 0; d < D; ++d) inside = inside && x[d] >= lo_f[d] && x[d] < hi_f[d];
+    if (inside && remap[f.locate(x)] > 0) remapped.push_back(static_cast<std::uint32_t>(a));
+  }
   const sph::ParticleSet<D> old = sph::subset(p, remapped);
+  // The new sites around them: in a remapped leaf, where an old cell holds one. A leaf away
+  // from every old particle (another rank's) is skipped.
+  sph::Vec<D> old_lo = sph::Vec<D>::Constant(std::numeric_limits<double>::infinity()), old_hi = -old_lo;
+  double widest = 0;
+  for (std::size_t a = 0; a < old.n_real; ++a) {
+    old_lo = old_lo.cwiseMin(old.x[a]);
+    old_hi = old_hi.cwiseMax(old.x[a]);
+    widest = std::max(widest, std::pow(old.m[a] / old.rho[a], 1.0 / D));
+  }
+  // A site's id is its place among every site of the remapped leaves (in leaf order, then
+  // its own): the same on any number of ranks, though sites outside the material leave gaps.
   const CellOwner<D> owners(old);
   sph::ParticleSet<D> fresh;
   std::vector<double> cells;
+  std::uint64_t numbered = p.next_id;
   for (std::uint32_t k : remapped_leaves) {
     const auto& leaf = f.leaf(k);
     const int n = spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(leaf.size / spacing[k])));
     const double step = leaf.size / n;
     long sites = 1;
     for (int d = 0; d < D; ++d) sites *= n;
+    const std::uint64_t first_id = numbered;
+    numbered += static_cast<std::uint64_t>(sites);
+    bool near = old.n_real > 0;
+    for (int d = 0; d < D && near; ++d)
+      near = leaf.lo[d] <= old_hi[d] + widest && leaf.lo[d] + leaf.size >= old_lo[d] - widest;
+    if (!near) continue;
     for (long q = 0; q < sites; ++q) {
       sph::Vec<D> x;
       for (long d = 0, rest = q; d < D; ++d, rest /= n)
@@ -373,15 +444,30 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p,
       fresh.x[j] = x;
       fresh.h[j] = s.h_over_dx * step;
       fresh.material[j] = old.material[static_cast<std::size_t>(owner)];
+      fresh.id[j] = first_id + static_cast<std::uint64_t>(q);
       cells.push_back(step);
     }
   }
   fresh.n_real = fresh.size();
-  r.transfer = transfer_by_overlap<D>(old, fresh, cells);
+  fresh.next_id = numbered;
+  if (old.n_real > 0) r.transfer = transfer_by_overlap<D>(old, fresh, cells, own_old, true);
   r.created = fresh.n_real;
+  if (share.owns) {  // this rank's sites only: the others make theirs with the same weights
+    std::vector<std::uint32_t> mine;
+    for (std::size_t j = 0; j < fresh.n_real; ++j)
+      if (share.owns(fresh.x[j])) mine.push_back(static_cast<std::uint32_t>(j));
+    fresh = sph::subset(fresh, mine);
+    double kinetic = 0;
+    for (std::size_t a = 0; a < own_old; ++a) kinetic += 0.5 * old.m[a] * old.v[a].squaredNorm();
+    for (std::size_t j = 0; j < fresh.n_real; ++j) kinetic -= 0.5 * fresh.m[j] * fresh.v[j].squaredNorm();
+    r.transfer.kinetic_to_heat = comm.sum(kinetic);
+    r.transfer.orphans = static_cast<std::size_t>(comm.sum(static_cast<long>(r.transfer.orphans)));
+    r.transfer.dropped = 0;  // sites without mass are the superset's, not a rank's own
+    r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));
+  }
   p = sph::subset(p, kept);
   sph::append(p, fresh);
-  r.after = p.n_real;
+  r.after = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));
   return r;
 }
 

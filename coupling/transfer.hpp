@@ -10,8 +10,9 @@
 //   surface, whose hardening may differ: particles/strength.hpp's radial_return);
 // - the density is the new mass over its share of the old volume m / rho;
 // - the kinetic energy the averaging of velocities removes becomes heat in e (reported).
-// New particles get new ids; the caller's `to` holds their positions, smoothing lengths and
-// materials (the registry's Transfer::placed and the material label). A new particle that
+// New particles get new ids (numbered on from the old set's next_id, or the caller's own,
+// where it numbered them: `numbered`); the caller's `to` holds their positions, smoothing
+// lengths and materials (the registry's Transfer::placed and the material label). A new particle that
 // receives no mass (no old cell of its material overlaps it) is removed.
 #pragma once
 #include <algorithm>
@@ -47,7 +48,7 @@ struct Weight {
 // bit for bit what it was (its rest state is recognised as such afterwards).
 template <int D>
 void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, const std::vector<Weight>& pairs,
-                   TransferReport& report) {
+                   TransferReport& report, bool numbered = false) {
   using Set = sph::ParticleSet<D>;
   const std::size_t n_new = to.size();
   constexpr std::int64_t none = -1;
@@ -126,6 +127,7 @@ void apply_weights(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to, con
     to.resize_storage(keep.size());
     to.n_real = keep.size();
   }
+  if (numbered) return;
   to.next_id = std::max(to.next_id, from.next_id);
   for (std::size_t j = 0; j < to.size(); ++j) to.id[j] = to.next_id++;
 }
@@ -152,9 +154,12 @@ void prepare_new_set(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to) {
 // nearest one of its material where none overlaps). A new particle's mass then matches the
 // volume it stands for (equal shares within a leaf gave 1D masses of m and 2 m on one
 // lattice in a compressed layer, and a pressure noise that ate the shock).
+// `own`: the old particles this rank counts in the report's orphans (the first `own`; the
+// rest are other ranks' halo copies, counted there). `numbered`: to's ids are the caller's.
 template <int D>
 TransferReport transfer_by_overlap(const sph::ParticleSet<D>& from, sph::ParticleSet<D>& to,
-                                   const std::vector<double>& cell) {
+                                   const std::vector<double>& cell,
+                                   std::size_t own = std::numeric_limits<std::size_t>::max(), bool numbered = false) {
   TransferReport report;
   prepare_new_set(from, to);
   const std::size_t n_new = to.size();
@@ -208,7 +213,7 @@ TransferReport transfer_by_overlap(const sph::ParticleSet<D>& from, sph::Particl
       }
     }
     if (sum == 0) {  // the nearest new particle of its material
-      ++report.orphans;
+      report.orphans += a < own;
       double best = std::numeric_limits<double>::infinity();
       std::int64_t j_best = -1;
       for (std::size_t j = 0; j < n_new; ++j)
@@ -223,7 +228,7 @@ TransferReport transfer_by_overlap(const sph::ParticleSet<D>& from, sph::Particl
     }
     for (auto& w : mine) pairs.push_back({w.from, w.to, w.weight / sum});
   }
-  apply_weights<D>(from, to, pairs, report);
+  apply_weights<D>(from, to, pairs, report, numbered);
   return report;
 }
 

@@ -64,6 +64,8 @@ struct Decomposition : sph::Halo<D> {
   virtual void migrate(sph::ParticleSet<D>& p) = 0;
   virtual void stepped() = 0;
   virtual const DomainStats& stats() const = 0;
+  // Whether this rank owns a particle at x.
+  virtual bool owns(const sph::Vec<D>& x) const = 0;
   // A checkpoint's particles: every rank's real particles in one file at `path`, in rank
   // order (Domain::read_particles reads it back on any number of ranks), and after them
   // each rank's `state`, the bytes that restore it exactly on as many ranks
@@ -144,6 +146,7 @@ class Domain final : public Decomposition<D> {
     return comm_.any(due);
   }
   void stepped() override { ++steps_since_; }
+  bool owns(const sph::Vec<D>& x) const override { return partition_->owner(point(x)) == comm_.rank(); }
 
   // Particles to their owners (ghosts dropped), after a repartition when the load has
   // drifted, and a partition of wider leaves when the kernel outgrew the reach. Collective.

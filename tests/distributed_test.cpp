@@ -21,6 +21,7 @@
 #include "src/deck/config.hpp"
 #include "src/deck/deck.hpp"
 #include "src/diagnostics/gauges.hpp"
+#include "src/driver/resolution_stage.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/archive.hpp"
 #include "tests/test_support.hpp"
@@ -245,9 +246,10 @@ TEST(Partition, WeighsParticlesByTheirCost) {
 template <int D>
 struct Outcome {
   std::vector<std::vector<double>> P, F;
-  double max_F = 0, front = 0, energy = 0, momentum = 0;
+  double max_F = 0, front = 0, energy = 0, momentum = 0, mass = 0, burnt = 0;
   bool detonated = false;
   long steps = 0;
+  std::size_t particles = 0, fewest_on_a_rank = 0;
 };
 
 // `share`: each rank builds only its share of the scene (as ignis run does).
@@ -258,6 +260,7 @@ Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose, bool
   par.decompose_one_rank = decompose;
   const SceneShare part = share ? SceneShare{comm.rank(), comm.size()} : SceneShare{};
   Simulation<D> sim(make_scene<D>(cfg, part), cfg.sph, step_settings(cfg), cfg.reaction, comm, par);
+  add_resolution_stage(sim, cfg, [](const std::string&) {});
   diagnostics::Gauges g(cfg.gauge_depths, cfg.gauge_interval, cfg.gauges_follow_material,
                         sim.scene().gauge_material);
   sim.start();
@@ -279,9 +282,15 @@ Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose, bool
   for (std::size_t a = 0; a < p.n_real; ++a) {
     o.energy += p.m[a] * (p.e[a] + 0.5 * p.v[a].squaredNorm());
     o.momentum += p.m[a] * p.v[a][0];
+    o.mass += p.m[a];
+    if (!p.F.empty()) o.burnt += p.m[a] * p.F[a];
   }
   o.energy = comm.sum(o.energy);
   o.momentum = comm.sum(o.momentum);
+  o.mass = comm.sum(o.mass);
+  o.burnt = comm.sum(o.burnt);
+  o.particles = sim.particles_total();
+  o.fewest_on_a_rank = static_cast<std::size_t>(-comm.max(-static_cast<double>(p.n_real)));
   return o;
 }
 
@@ -311,6 +320,9 @@ void expect_same(const Outcome<D>& a, const Outcome<D>& b) {
   EXPECT_EQ(a.detonated, b.detonated);
   EXPECT_NEAR(a.energy, b.energy, 1e-12 * std::abs(a.energy));
   EXPECT_NEAR(a.momentum, b.momentum, 1e-12 * std::abs(a.momentum));
+  EXPECT_NEAR(a.mass, b.mass, 1e-12 * a.mass);
+  EXPECT_NEAR(a.burnt, b.burnt, 1e-9 * a.mass);
+  EXPECT_EQ(a.particles, b.particles);
 }
 
 const char* kFlyer2D = R"(
@@ -354,6 +366,22 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
                                        "time.end_us=0.03", "gauges.positions_mm=[0.02, 0.1]"});
   const auto serial = run<3>(deck, {}, false);
   expect_same(serial, run<3>(deck, world(), true, true));
+}
+
+// Mode ahead over the ranks: every rank builds the same forest and re-zones its own share,
+// the sites near a rank boundary from its halo's old particles too. A regularisation every 10
+// steps (21 of them: 1 262 particles after the first, 3 350 at the end, the pellet refined
+// ahead of the shock) gives the serial run's gauges, burn, particle count and totals, with
+// both ranks holding particles to the end: a share weighed twice or missed would change the
+// mass by a particle's (3e-4 of it) and the gauges by far more.
+TEST(DistributedRun, AdaptiveRunGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_ahead",
+                                      {"resolution.mode=ahead", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                                       "resolution.base_d_over_dx=4", "resolution.regularise_every=10"});
+  const auto serial = run<2>(deck, {}, false);
+  const auto ranks = run<2>(deck, world(), true, true);
+  expect_same(serial, ranks);
+  EXPECT_GT(ranks.fewest_on_a_rank, 0u) << "a rank without particles: the regularisations crossed no rank boundary";
 }
 
 // The flyer and pellet as a periodic slice, 1.2 mm along y and 0.375 mm along x: the curve

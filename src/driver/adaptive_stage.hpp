@@ -8,7 +8,9 @@
 //   ahead (e): every N steps, only pristine material ahead of the shock refined and quiet
 //              material coarsened; no shocked or burning particle is remapped.
 // The forest is built anew from the particles at each regularisation; a checkpoint keeps
-// only the last one's leaves (for the snapshots) and the burn-rate record.
+// only the last one's leaves (for the snapshots) and the burn-rate record. In a distributed
+// run every rank builds the same forest and re-zones its own share on it
+// (coupling::Sharing); mode grid's h field stays serial.
 #pragma once
 #include <fmt/format.h>
 
@@ -93,10 +95,13 @@ struct AdaptiveRegularisation : Stage<D> {
           if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return false;
         return true;
       };
-    const grid::Forest<D> forest = coupling::forest_over<D>(p, settings, in_band);
+    const parallel::Comm& comm = sim.comm();
+    const grid::Forest<D> forest = coupling::forest_over<D>(p, settings, in_band, comm);
     leaves = forest.leaves();
-    band.assign(forest.size(), 0);
-    for (std::size_t k = 0; k < forest.size(); ++k) band[k] = in_band(forest.leaf(k));
+    std::vector<double> banded(forest.size());
+    for (std::size_t k = 0; k < forest.size(); ++k) banded[k] = in_band(forest.leaf(k));
+    comm.max(banded);
+    band.assign(banded.begin(), banded.end());
     std::vector<double> spacing;
     if (zoning == Zoning::grid) spacing = h_field_spacing(forest);
     leaf_h.resize(forest.size());
@@ -104,7 +109,12 @@ struct AdaptiveRegularisation : Stage<D> {
       leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest.leaf(k).size / settings.per_leaf : spacing[k]);
     const double t_forest = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::uint64_t first_new = p.next_id;
-    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing);
+    coupling::Sharing<D> share{comm, {}, {}};
+    if (sim.decomposition()) {
+      share.owns = [&sim](const sph::Vec<D>& x) { return sim.owns(x); };
+      share.fill_halo = [&sim] { sim.fill_halo(); };
+    }
+    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing, share);
     if (r.remapped > 0) {
       return_stress_to_yield(p, sim.params(), first_new);
       if (evaluate) sim.reevaluate();
@@ -180,6 +190,8 @@ struct AdaptiveRegularisation : Stage<D> {
       if (c.kind[a] == coupling::Kind::seed || c.kind[a] == coupling::Kind::pristine_moving)
         speed = std::max(speed, p.c[a] + p.v[a].norm());
     }
+    speed = sim.comm().max(speed);
+    h_min = sim.comm().min(h_min);
     const double dt = sim.dt() > 0 ? sim.dt() : (speed > 0 ? cfl * h_min / speed : 0.0);
     const double reach = settings.h_over_dx * settings.fine_spacing * (1.0 + std::ldexp(1.0, settings.levels));
     return settings.lead_factor * static_cast<double>(std::max(every, 1L)) * dt * speed + reach;

@@ -21,12 +21,14 @@ class BurnRateWatch {
   // Before each step, before any regularisation of it.
   void sample(const Simulation<D>& sim, const std::function<void(const std::string&)>& log) {
     const auto& p = sim.particles();
-    if (p.F.empty()) return;
+    if (!sim.reaction()) return;  // every rank alike (one without particles has no F)
     double burnt = 0, mass = 0;
     for (std::size_t a = 0; a < p.n_real; ++a) {
       burnt += p.m[a] * p.F[a];
       if (p.material[a] == sim.scene().reactive_material) mass += p.m[a];
     }
+    burnt = sim.comm().sum(burnt);
+    mass = sim.comm().sum(mass);
     const double t = sim.time();
     if (t > t_prev_) {
       const double rate = (burnt - burnt_prev_) / mass / (t - t_prev_);

@@ -137,8 +137,10 @@ struct SnapshotObserver : Observer<D> {
   SnapshotObserver(std::string dir, double interval_us, double t_end_us, MPI_Comm comm = MPI_COMM_SELF)
       : series(std::move(dir), "particles", comm), interval(interval_us), t_end(t_end_us) {}
 
-  void add_grid(std::string dir, std::function<std::optional<io::SnapshotData>(double)> source) {
-    grid.emplace(std::move(dir), "grid");
+  // `writes`: whether this rank writes it (every rank of a distributed run holds the same
+  // grid: the first writes it, the others keep no series).
+  void add_grid(std::string dir, std::function<std::optional<io::SnapshotData>(double)> source, bool writes = true) {
+    if (writes) grid.emplace(std::move(dir), "grid");
     grid_of = std::move(source);
   }
   void started(const Simulation<D>& s) override { due(s); }
@@ -152,6 +154,7 @@ struct SnapshotObserver : Observer<D> {
   void archive(io::Archive& a) {
     a & series & next & last_written;
     if (grid) a & *grid;
+    else if (grid_of) io::SnapshotSeries::skip(a);  // the first rank's series (its checkpoint)
   }
 
  private:

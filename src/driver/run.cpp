@@ -22,8 +22,7 @@
 #include "src/driver/interrupt.hpp"
 #include "src/driver/moving_domain.hpp"
 #include "src/driver/observers.hpp"
-#include "src/driver/adaptive_stage.hpp"
-#include "src/driver/regularisation_stage.hpp"
+#include "src/driver/resolution_stage.hpp"
 #include "src/driver/simulation.hpp"
 #include "src/io/run_directory.hpp"
 #include "src/io/summary.hpp"
@@ -94,8 +93,10 @@ void check_distributable(const RunConfig& cfg) {
   auto refuse = [](const std::string& what) {
     throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
   };
-  if (cfg.resolution != RunConfig::Resolution::standard)
-    refuse("has no regularised or adaptive resolution yet (resolution.mode must be \"standard\")");
+  using R = RunConfig::Resolution;
+  if (cfg.resolution == R::uniform || cfg.resolution == R::grid)
+    refuse("has no regularisation onto the uniform lattice or the PETSc h field yet (resolution.mode must be "
+           "\"standard\", \"ahead\" or \"zoned\")");
   if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
@@ -269,39 +270,6 @@ struct CheckpointObserver : Observer<D> {
 
 const char* signal_name(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal"; }
 
-// The stage of the deck's resolution.mode (none for standard SPH: nothing of the grid is
-// built), made from the scene at t = 0 (its materials' initial states).
-// Returns the adaptive stage (its forest goes into the snapshots), or null.
-template <int D>
-AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunConfig& cfg,
-                                                std::function<void(const std::string&)> log) {
-  using R = RunConfig::Resolution;
-  if (cfg.resolution == R::standard) return nullptr;
-  if (cfg.resolution == R::uniform) {
-    sim.add_stage(std::make_unique<UniformRegularisation<D>>(cfg.regularise_every, cfg.scene.dx,
-                                                             cfg.scene.h_over_dx, std::move(log)));
-    return nullptr;
-  }
-  coupling::AdaptSettings a;
-  a.fine_spacing = cfg.scene.dx;
-  a.levels = cfg.levels;
-  a.h_over_dx = cfg.scene.h_over_dx;
-  a.per_leaf = static_cast<int>(std::ceil(2.0 * cfg.scene.h_over_dx - 1e-9));
-  a.quiet_pressure = cfg.quiet_pressure;
-  a.F_low = cfg.burn_low;
-  a.shock_indicator = cfg.shock_indicator;
-  a.lead_factor = cfg.lead_factor;
-  a.burn_gradient = cfg.burn_gradient;
-  a.coarsen_burnt = cfg.coarsen_burnt;
-  a.F_high = cfg.burn_high;
-  const Zoning z = cfg.resolution == R::zoned ? Zoning::zoned : cfg.resolution == R::grid ? Zoning::grid : Zoning::ahead;
-  auto stage = std::make_unique<AdaptiveRegularisation<D>>(z, cfg.regularise_every, cfg.cfl, a,
-                                                          coupling::pristine_state_of(sim.particles()), std::move(log));
-  stage->zone_half_width = cfg.scene.width;
-  auto* raw = stage.get();
-  sim.add_stage(std::move(stage));
-  return raw;
-}
 
 // The open boundaries of the deck's domain.inflow and domain.outflow (section 6.2), or null.
 template <int D>
@@ -355,7 +323,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   if (cfg.snapshots) snaps.emplace(dir.file("snapshots"), cfg.snapshot_interval, cfg.t_end, comm.get());
 
   if (auto* adaptive = add_resolution_stage(sim, cfg, [&dir](const std::string& l) { dir.log(l); }); adaptive && snaps)
-    snaps->add_grid(dir.file("grid"), [adaptive](double t) { return adaptive->grid_snapshot(t); });
+    snaps->add_grid(dir.file("grid"), [adaptive](double t) { return adaptive->grid_snapshot(t); }, comm.root());
 
   MovingDomain<D>* domain = add_open_domain(sim, cfg, [&dir](const std::string& l) { dir.log(l); });
 

@@ -131,6 +131,16 @@ class Simulation {
   }
 
   // After a stage changed the particle set: its rates anew.
+  // A stage's view of the other ranks' particles within the kernel's reach: the halo after
+  // the real particles (no images until the next evaluation), and which positions this rank
+  // owns. Collective; one process has no halo and owns everything.
+  void fill_halo() {
+    if (!domain_) return;
+    scene_.particles.drop_ghosts();
+    domain_->fill(scene_.particles);
+  }
+  bool owns(const sph::Vec<D>& x) const { return !domain_ || domain_->owns(x); }
+
   void reevaluate() {
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     settle_failures();
@@ -213,7 +223,7 @@ class Simulation {
     if (apart) a & particles_file_ & tag;
     else if (!a.is_loading()) a & scene_.particles & work_;
     else a & loaded & workspace;
-    a & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_max_ & steps_;
+    a & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_initial_ & particles_max_ & steps_;
     bool burning = reaction_.has_value();
     a & burning;
     if (burning != reaction_.has_value())

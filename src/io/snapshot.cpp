@@ -362,6 +362,11 @@ void SnapshotSeries::write_collective(const SnapshotData& s) {
   }
 }
 
+void SnapshotSeries::skip(Archive& a) {
+  std::vector<Entry> entries;
+  a & entries;
+}
+
 void SnapshotSeries::archive(Archive& a) {
   a & entries_;
   if (!a.is_loading()) return;

@@ -54,6 +54,9 @@ class SnapshotSeries {
   std::size_t count() const { return entries_.size(); }
   // A continued run: the entries of its checkpoint; snapshot files past them are removed.
   void archive(Archive& a);
+  // Reads past a series' entries in a checkpoint, touching no file (a rank that loads the
+  // state of a series another rank writes).
+  static void skip(Archive& a);
 
  private:
   struct Entry {
