@@ -55,6 +55,7 @@
 
 #include "coupling/cell_owner.hpp"
 #include "coupling/points.hpp"
+#include "coupling/sharing.hpp"
 #include "coupling/transfer.hpp"
 #include "grid/binning.hpp"
 #include "grid/forest.hpp"
@@ -116,16 +117,6 @@ PristineState pristine_state_of(const sph::ParticleSet<D>& p, const parallel::Co
   return s;
 }
 
-// A distributed run's share of a regularisation: the ranks that take part, which new sites
-// are this rank's (null: all of them, one process), and how the particle set takes its halo
-// after its real particles (p.n_halo of them, no images), called on every rank when
-// something is remapped.
-template <int D>
-struct Sharing {
-  parallel::Comm comm;
-  std::function<bool(const sph::Vec<D>&)> owns;
-  std::function<void()> fill_halo;
-};
 
 enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet, disturbed };
 

@@ -88,7 +88,7 @@ target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>
 add_dependencies(sweep_test ignis)
 ignis_mpi_test(grid_test ignis_grid)
 ignis_mpi_test(adaptive_test ignis_grid ignis_particles)
-ignis_test(transfer_test ignis_particles)
+ignis_mpi_test(transfer_test ignis_grid ignis_particles)  # ignis_grid: MPI's headers (coupling/sharing.hpp)
 add_test(NAME artefacts_tool COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_artefacts.py)
 ignis_ranks_test(distributed_test ignis_core)
 if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)

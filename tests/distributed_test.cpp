@@ -255,7 +255,7 @@ struct Outcome {
 // `share`: each rank builds only its share of the scene (as ignis run does).
 template <int D>
 Outcome<D> run(const deck::Deck& deck, parallel::Comm comm, bool decompose, bool share = false) {
-  const RunConfig cfg = make_config(deck, comm.distributed() || decompose);
+  const RunConfig cfg = make_config(deck);
   ParallelSettings par = cfg.parallel;
   par.decompose_one_rank = decompose;
   const SceneShare part = share ? SceneShare{comm.rank(), comm.size()} : SceneShare{};
@@ -384,6 +384,17 @@ TEST(DistributedRun, AdaptiveRunGivesTheSerialGaugesBurnAndConservation) {
   EXPECT_GT(ranks.fewest_on_a_rank, 0u) << "a rank without particles: the regularisations crossed no rank boundary";
 }
 
+// Mode uniform (section 6.1.1's b) over the ranks: every rank places the same lattice and
+// keeps its own sites, shocked and burning material remapped every 20 steps (5 times).
+TEST(DistributedRun, RegularisedRunGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_uniform",
+                                      {"resolution.mode=uniform", "resolution.regularise_every=20"});
+  const auto serial = run<2>(deck, {}, false);
+  const auto ranks = run<2>(deck, world(), true, true);
+  expect_same(serial, ranks);
+  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+}
+
 // The flyer and pellet as a periodic slice, 1.2 mm along y and 0.375 mm along x: the curve
 // splits it across y, so the ranks meet directly and across the period. A missing image
 // would free the slice's sides, whose density falls by a third and whose gauges move by
@@ -453,7 +464,7 @@ dt_growth = 1.1
 [output]
 snapshots = false
 )", "distributed_periodic_box");
-  const RunConfig cfg = make_config(deck, true);
+  const RunConfig cfg = make_config(deck);
   auto run_on = [&](parallel::Comm c) {
     ParallelSettings par = cfg.parallel;
     par.decompose_one_rank = c.get() == MPI_COMM_WORLD;
@@ -484,7 +495,7 @@ snapshots = false
 // 1e-4 or more).
 TEST(DistributedRun, RestartsOnAnyRankCountFromACheckpointOfAnother) {
   const auto deck = deck::Deck::parse(kFlyer2D, "distributed_restart", {"time.end_us=0.04"});
-  const RunConfig cfg = make_config(deck, true);
+  const RunConfig cfg = make_config(deck);
   // On one process the continued run is serial (no decomposition at all).
   auto make = [&](parallel::Comm c) {
     ParallelSettings par = cfg.parallel;

@@ -102,15 +102,15 @@ void read_gas(const deck::Deck& d, RunConfig& c) {
 
 // resolution.mode and the keys of its regularisations, each refused where the mode has no
 // use for it.
-void read_resolution_mode(const deck::Deck& d, RunConfig& c, bool distributed) {
+void read_resolution_mode(const deck::Deck& d, RunConfig& c) {
   using R = RunConfig::Resolution;
   const std::string& chosen = d.string("resolution.mode");
-  // auto: ahead wherever it applies (bench/RESULTS.md, section 6.1.1 in all five modes), and
-  // standard in a distributed run, which has no regularisation yet.
+  // auto: ahead wherever it applies (bench/RESULTS.md, section 6.1.1 in all five modes), on
+  // one rank or several alike (the same answers to round-off).
   const bool periodic = d.string("domain.transverse") == "periodic";
   const bool coarse = !is_gas_scene(c.scene.kind) && d.number("resolution.d_over_dx") < 2;
   const std::string mode =
-      chosen != "auto" ? chosen : is_gas_scene(c.scene.kind) || periodic || coarse || distributed ? "standard" : "ahead";
+      chosen != "auto" ? chosen : is_gas_scene(c.scene.kind) || periodic || coarse ? "standard" : "ahead";
   const std::string label = chosen == "auto" ? fmt::format("\"auto\" ({} here)", mode) : "\"" + mode + "\"";
   c.resolution = mode == "uniform" ? R::uniform
                  : mode == "zoned" ? R::zoned
@@ -190,7 +190,7 @@ void read_open_domain(const deck::Deck& d, RunConfig& c) {
 
 }  // namespace
 
-RunConfig make_config(const deck::Deck& d, bool distributed) {
+RunConfig make_config(const deck::Deck& d) {
   RunConfig c;
   auto& s = c.scene;
   s.kind = d.string("scene.kind");
@@ -304,7 +304,7 @@ RunConfig make_config(const deck::Deck& d, bool distributed) {
   c.snapshot_interval = d.number("output.snapshot_interval_us");
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.checkpoint_interval_s = d.number("output.checkpoint_interval_s");
-  read_resolution_mode(d, c, distributed);
+  read_resolution_mode(d, c);
   read_open_domain(d, c);
   c.threads = static_cast<int>(d.integer("threads"));
   c.parallel.imbalance = d.number("parallel.imbalance");

@@ -126,7 +126,6 @@ struct RunConfig {
 };
 
 // Cross-key checks the schema cannot make (a gauge beyond the pellet, say) throw DeckError.
-// `distributed`: for a run over several ranks (resolution.mode = "auto" is "standard" there).
-RunConfig make_config(const deck::Deck& d, bool distributed = false);
+RunConfig make_config(const deck::Deck& d);
 
 }  // namespace ignis

@@ -29,13 +29,18 @@ struct UniformRegularisation : Stage<D> {
     burn_rate.sample(s, log);
     if (s.steps() == 0 || s.steps() % every != 0) return;
     burn_rate.regularising(s.steps());
-    const std::size_t before = s.particles().n_real;
+    const std::size_t before = s.particles_total();
+    coupling::Sharing<D> share{s.comm(), {}, {}};
+    if (s.decomposition()) {
+      share.owns = [&s](const sph::Vec<D>& x) { return s.owns(x); };
+      share.fill_halo = [&s] { s.fill_halo(); };
+    }
     const auto r = coupling::regularise_uniform<D>(s.particles(), spacing, h_over_dx,
-                                                   s.scene().boundaries.periodic);
+                                                   s.scene().boundaries.periodic, share);
     s.reevaluate();
     log(fmt::format("regularised at step {}, t = {:.6g} us: {} -> {} particles, {:.3e} of kinetic "
                     "energy to heat, {} orphans, {} dropped",
-                    s.steps(), s.time(), before, s.particles().n_real, r.kinetic_to_heat, r.orphans,
+                    s.steps(), s.time(), before, s.comm().sum(static_cast<long>(s.particles().n_real)), r.kinetic_to_heat, r.orphans,
                     r.dropped));
   }
 };

@@ -94,9 +94,8 @@ void check_distributable(const RunConfig& cfg) {
     throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
   };
   using R = RunConfig::Resolution;
-  if (cfg.resolution == R::uniform || cfg.resolution == R::grid)
-    refuse("has no regularisation onto the uniform lattice or the PETSc h field yet (resolution.mode must be "
-           "\"standard\", \"ahead\" or \"zoned\")");
+  if (cfg.resolution == R::grid)
+    refuse("has no PETSc h field over the ranks yet (resolution.mode must not be \"grid\")");
   if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
@@ -485,7 +484,7 @@ std::string wall_text(double s) {
 RunOutcome run_simulation(const deck::Deck& deck, const std::string& out_dir, std::FILE* out,
                           const RunOptions& opt) {
   const parallel::Comm comm = parallel::launched_world();
-  const RunConfig cfg = make_config(deck, comm.distributed());
+  const RunConfig cfg = make_config(deck);
   omp_set_num_threads(cfg.threads);
   if (comm.distributed()) check_distributable(cfg);
   // The estimate is the whole run's, against one machine's memory: a distributed run's
