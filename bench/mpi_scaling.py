@@ -9,7 +9,10 @@ the bytes the ranks sent per step (summary.json parallel.bytes_sent_per_step) be
 the halo's size predicts (fills per step x halo particles x bytes per particle, plus the
 per-step refreshes of single arrays). Run it on an idle machine.
 
-  /usr/bin/python3 bench/mpi_scaling.py [--dim 2] [--res 15] [--repeat 3]
+  /usr/bin/python3 bench/mpi_scaling.py [--dim 2] [--res 15] [--repeat 3] [--mode standard]
+
+--mode picks resolution.mode (standard, ahead, zoned, uniform); the table then also gives
+each variant's particle-steps and the largest gauge difference from the serial run.
 """
 import argparse
 import json
@@ -23,8 +26,8 @@ IGNIS = os.path.join(ROOT, "build", "ignis")
 MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
 
 
-def deck_sets(dim, res, t_end):
-    sets = [f"resolution.d_over_dx={res}", "resolution.mode=standard", f"time.end_us={t_end}",
+def deck_sets(dim, res, t_end, mode):
+    sets = [f"resolution.d_over_dx={res}", f"resolution.mode={mode}", f"time.end_us={t_end}",
             "output.snapshots=false", "output.checkpoint_interval_s=0"]
     if dim == 3:
         sets += ["scene.kind=flyer_3d", "domain.symmetry=quarter", "pellet.width_mm=0.6",
@@ -42,14 +45,24 @@ def run(prefix, threads, sets, out):
         return json.load(f)
 
 
+def gauges(run_dir):
+    values = []
+    with open(os.path.join(run_dir, "gauges.csv")) as f:
+        next(f)
+        for line in f:
+            values += [float(v) for v in line.split(",")[1:] if v.strip() and v.strip() != "nan"]
+    return values
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dim", type=int, default=2)
     ap.add_argument("--res", type=float, default=15)
     ap.add_argument("--t-end", type=float, default=0.1)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--mode", default="standard")
     a = ap.parse_args()
-    sets = deck_sets(a.dim, a.res, a.t_end)
+    sets = deck_sets(a.dim, a.res, a.t_end, a.mode)
     out = os.path.join(ROOT, "bench", "out", "mpi")
     os.makedirs(out, exist_ok=True)
     variants = [("serial, 1 thread", [], 1, "serial_1"), ("serial, 2 threads (OpenMP)", [], 2, "openmp_2"),
@@ -58,19 +71,21 @@ def main():
     last = {}
     for _ in range(a.repeat):  # interleaved, so that the machine's drift hits all alike
         for name, prefix, threads, slug in variants:
-            s = run(prefix, threads, sets, os.path.join(out, f"{a.dim}d_{slug}"))
+            s = run(prefix, threads, sets, os.path.join(out, f"{a.dim}d_{a.mode}_{slug}"))
             walls[name].append(s["wall_s"])
             last[name] = s
     base = statistics.median(walls[variants[0][0]])
     first = last[variants[0][0]]
-    print(f"{a.dim}D flyer_width, d/dx = {a.res:g}, t_end = {a.t_end} us, "
+    print(f"{a.dim}D flyer_width, d/dx = {a.res:g}, mode {a.mode}, t_end = {a.t_end} us, "
           f"{first['particles']['initial']} particles, {first['steps']} steps, {first['neighbours_mean']:.1f} "
           f"neighbours, median of {a.repeat}")
-    print(f"| run | wall (s) | speed-up |")
-    print(f"|---|---:|---:|")
-    for name, _, _, _ in variants:
+    print(f"| run | wall (s) | speed-up | particle-steps | largest gauge difference from serial (GPa) |")
+    print(f"|---|---:|---:|---:|---:|")
+    serial_gauges = gauges(os.path.join(out, f"{a.dim}d_{a.mode}_{variants[0][3]}"))
+    for name, _, _, slug in variants:
         w = statistics.median(walls[name])
-        print(f"| {name} | {w:.2f} | {base / w:.2f} |")
+        diff = max(abs(x - y) for x, y in zip(serial_gauges, gauges(os.path.join(out, f"{a.dim}d_{a.mode}_{slug}"))))
+        print(f"| {name} | {w:.2f} | {base / w:.2f} | {last[name]['particle_steps']:.4g} | {diff:.2e} |")
     par = last[variants[2][0]].get("parallel")
     if par:
         print()
@@ -83,7 +98,7 @@ def main():
         # evaluation, the refill after the kick) and the time-centred velocity twice.
         sent = par["bytes_sent_per_step"] / par["halo_per_evaluation_mean"]
         print(f"| bytes per halo particle per step | {sent:.0f} |")
-    json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{a.dim}d.json"), "w"), indent=1)
+    json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{a.dim}d_{a.mode}.json"), "w"), indent=1)
 
 
 if __name__ == "__main__":
