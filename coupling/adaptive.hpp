@@ -443,19 +443,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   fresh.next_id = numbered;
   if (old.n_real > 0) r.transfer = transfer_by_overlap<D>(old, fresh, cells, own_old, true);
   r.created = fresh.n_real;
-  if (share.owns) {  // this rank's sites only: the others make theirs with the same weights
-    std::vector<std::uint32_t> mine;
-    for (std::size_t j = 0; j < fresh.n_real; ++j)
-      if (share.owns(fresh.x[j])) mine.push_back(static_cast<std::uint32_t>(j));
-    fresh = sph::subset(fresh, mine);
-    double kinetic = 0;
-    for (std::size_t a = 0; a < own_old; ++a) kinetic += 0.5 * old.m[a] * old.v[a].squaredNorm();
-    for (std::size_t j = 0; j < fresh.n_real; ++j) kinetic -= 0.5 * fresh.m[j] * fresh.v[j].squaredNorm();
-    r.transfer.kinetic_to_heat = comm.sum(kinetic);
-    r.transfer.orphans = static_cast<std::size_t>(comm.sum(static_cast<long>(r.transfer.orphans)));
-    r.transfer.dropped = 0;  // sites without mass are the superset's, not a rank's own
-    r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));
-  }
+  keep_own_sites(share, old, own_old, fresh, r.transfer);
+  if (share.owns) r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));
   p = sph::subset(p, kept);
   sph::append(p, fresh);
   r.after = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));

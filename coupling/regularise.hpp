@@ -103,18 +103,7 @@ TransferReport regularise_uniform(sph::ParticleSet<D>& p, double spacing, double
   }
   sph::ParticleSet<D> fresh = uniform_lattice_over(p, spacing, h_over_dx, periodic, share.comm, own);
   TransferReport r = transfer_by_overlap<D>(p, fresh, std::vector<double>(fresh.size(), spacing), own, true);
-  if (share.owns) {
-    std::vector<std::uint32_t> mine;
-    for (std::size_t j = 0; j < fresh.n_real; ++j)
-      if (share.owns(fresh.x[j])) mine.push_back(static_cast<std::uint32_t>(j));
-    fresh = sph::subset(fresh, mine);
-    double kinetic = 0;
-    for (std::size_t a = 0; a < own; ++a) kinetic += 0.5 * p.m[a] * p.v[a].squaredNorm();
-    for (std::size_t j = 0; j < fresh.n_real; ++j) kinetic -= 0.5 * fresh.m[j] * fresh.v[j].squaredNorm();
-    r.kinetic_to_heat = share.comm.sum(kinetic);
-    r.orphans = static_cast<std::size_t>(share.comm.sum(static_cast<long>(r.orphans)));
-    r.dropped = 0;  // sites without mass are the superset's, not a rank's own
-  }
+  keep_own_sites(share, p, own, fresh, r);
   p = std::move(fresh);
   return r;
 }
