@@ -1,13 +1,18 @@
 // The smoothing-length solve (coupling/h_field) on an n x n lattice of leaves with a curved
 // band of fine targets, as the lattice test of tests/h_field_test.cpp: wall time per solve and
-// TAO's iterations, for n = 100, 316 and 1000 (10^4, 10^5 and 10^6 leaves).
+// TAO's iterations, for n = 100, 316 and 1000 (10^4, 10^5 and 10^6 leaves). Under mpirun the
+// solve runs over the launched ranks (every rank holds the problem, as in a distributed run)
+// and the first rank reports; the iterations are fixed, so that every rank runs as many
+// solves (a collective call).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "coupling/h_field.hpp"
 #include "coupling/petsc_context.hpp"
+#include "parallel/session.hpp"
 
 namespace {
 
@@ -39,19 +44,45 @@ void BM_HField(benchmark::State& state) {
   const auto p = lattice_problem(static_cast<std::size_t>(state.range(0)));
   ignis::coupling::HFieldReport report;
   for (auto _ : state) {
-    auto r = ignis::coupling::solve_h_field(p);
+    auto r = ignis::coupling::solve_h_field(p, {}, ignis::parallel::launched_world());
     benchmark::DoNotOptimize(r.h.data());
     report = r.report;
   }
   state.counters["leaves"] = static_cast<double>(p.volume.size());
+  state.counters["ranks"] = ignis::parallel::launched_world().size();
   state.counters["tao_its"] = report.tao_iterations;
   state.counters["ksp_its"] = report.ksp_iterations;
   state.counters["converged"] = report.converged ? 1 : 0;
   state.counters["qp_s"] = report.qp_seconds;
   state.counters["limit_s"] = report.limit_seconds;
 }
-BENCHMARK(BM_HField)->Arg(100)->Arg(316)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_HField)
+    ->Arg(100)
+    ->Arg(316)
+    ->Arg(1000)
+    ->Iterations(3)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly()
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The other ranks run the same solves and print nothing.
+class Silent : public benchmark::BenchmarkReporter {
+ public:
+  bool ReportContext(const Context&) override { return true; }
+  void ReportRuns(const std::vector<Run>&) override {}
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const ignis::parallel::Comm world = ignis::parallel::launched_world();
+  benchmark::Initialize(&argc, argv);
+  if (world.root()) {
+    benchmark::RunSpecifiedBenchmarks();
+  } else {
+    Silent silent;
+    benchmark::RunSpecifiedBenchmarks(&silent);
+  }
+  benchmark::Shutdown();
+}

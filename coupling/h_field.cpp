@@ -1,6 +1,7 @@
 #include "coupling/h_field.hpp"
 
 #include "coupling/petsc_context.hpp"
+#include "parallel/comm.hpp"
 
 #include <petscksp.h>
 #include <petsctao.h>
@@ -39,6 +40,53 @@ struct TaoOwner {
   Tao t = nullptr;
   ~TaoOwner() { TaoDestroy(&t); }
 };
+struct ScatterOwner {
+  VecScatter s = nullptr;
+  ~ScatterOwner() { VecScatterDestroy(&s); }
+};
+struct IsOwner {
+  IS is = nullptr;
+  ~IsOwner() { ISDestroy(&is); }
+};
+
+// This rank's rows of the QP: a contiguous block of the leaves in their (curve) order, the
+// same on every rank because every rank holds the whole problem.
+struct Rows {
+  std::size_t lo = 0, hi = 0;
+  bool owns(std::size_t i) const { return i >= lo && i < hi; }
+  PetscInt local() const { return static_cast<PetscInt>(hi - lo); }
+};
+
+Rows rows_of(std::size_t n, const parallel::Comm& comm) {
+  const auto r = static_cast<std::size_t>(comm.rank()), s = static_cast<std::size_t>(comm.size());
+  return {n * r / s, n * (r + 1) / s};
+}
+
+MPI_Comm petsc_comm(const parallel::Comm& comm) { return comm.distributed() ? comm.get() : PETSC_COMM_SELF; }
+
+Vec new_vector(MPI_Comm c, const Rows& rows, std::size_t n) {
+  Vec v = nullptr;
+  check(VecCreate(c, &v), "VecCreate");
+  check(VecSetSizes(v, rows.local(), static_cast<PetscInt>(n)), "VecSetSizes");
+  check(VecSetType(v, VECSTANDARD), "VecSetType");
+  return v;
+}
+
+// All of a distributed vector on every rank (the gather of the solution, once per solve).
+std::vector<double> gathered(Vec v) {
+  ScatterOwner to_all;
+  VecOwner all;
+  check(VecScatterCreateToAll(v, &to_all.s, &all.v), "VecScatterCreateToAll");
+  check(VecScatterBegin(to_all.s, v, all.v, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+  check(VecScatterEnd(to_all.s, v, all.v, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+  PetscInt n = 0;
+  check(VecGetSize(all.v, &n), "VecGetSize");
+  const PetscScalar* x;
+  check(VecGetArrayRead(all.v, &x), "VecGetArrayRead");
+  std::vector<double> out(x, x + n);
+  check(VecRestoreArrayRead(all.v, &x), "VecRestoreArrayRead");
+  return out;
+}
 
 void validate(const HFieldProblem& p) {
   const std::size_t n = p.volume.size();
@@ -88,12 +136,23 @@ void validate(const HFieldProblem& p) {
 
 // The QP in the shifted unknown v = u - u*: the bounds become ln h_min - u* <= v <= 0, the
 // start v = 0 is feasible, and J(0) = 0 for a uniform target. J(v) = (1/Vm) [sum V v^2 + lambda sum A (v_i - v_j + u*_i - u*_j)^2].
+// J is summed as written, not as v H v / 2 + b v + c, whose terms are far larger than J near
+// a smooth solution and would bury its decrease in their round-off.
 struct QpContext {
   const HFieldProblem* p;
   const std::vector<double>* u_star;
   double scale;  // 1 / mean V
   Mat H;         // 2 scale (diag V + lambda L_A)
   Vec b;         // 2 scale lambda L_A u*: the gradient at v = 0
+  Rows rows;
+  // Over several ranks: the faces this rank sums (those whose first leaf it owns), the
+  // values of v they need (its own rows, then the other ranks' neighbours of them) gathered
+  // into `near` by `scatter`, and each leaf's place in `near`.
+  const parallel::Comm* comm;
+  std::vector<std::size_t> faces_here;
+  std::vector<PetscInt> place;
+  VecScatter scatter = nullptr;
+  Vec near = nullptr;
 };
 
 double face_weight(const HFieldProblem& p, std::size_t f) {
@@ -105,18 +164,25 @@ PetscErrorCode objective_and_gradient(Tao, Vec v, PetscReal* f, Vec grad, void* 
   const auto& c = *static_cast<QpContext*>(ctx_ptr);
   const auto& p = *c.p;
   const auto& us = *c.u_star;
+  Vec values = v;
+  if (c.scatter) {
+    PetscCall(VecScatterBegin(c.scatter, v, c.near, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(c.scatter, v, c.near, INSERT_VALUES, SCATTER_FORWARD));
+    values = c.near;
+  }
   const PetscScalar* x;
-  PetscCall(VecGetArrayRead(v, &x));
+  PetscCall(VecGetArrayRead(values, &x));
+  const auto at = [&](std::size_t i) { return x[c.place[i]]; };
   double sum = 0.0;
-  for (std::size_t i = 0; i < p.volume.size(); ++i) sum += p.volume[i] * x[i] * x[i];
+  for (std::size_t i = c.rows.lo; i < c.rows.hi; ++i) sum += p.volume[i] * at(i) * at(i);
   double smooth = 0.0;
-  for (std::size_t k = 0; k < p.faces.size(); ++k) {
+  for (std::size_t k : c.faces_here) {
     const auto [i, j] = p.faces[k];
-    const double jump = x[i] - x[j] + us[i] - us[j];
+    const double jump = at(i) - at(j) + us[i] - us[j];
     smooth += face_weight(p, k) * jump * jump;
   }
-  PetscCall(VecRestoreArrayRead(v, &x));
-  *f = c.scale * (sum + p.lambda * smooth);
+  PetscCall(VecRestoreArrayRead(values, &x));
+  *f = c.comm->sum(c.scale * (sum + p.lambda * smooth));
   PetscCall(MatMult(c.H, v, grad));
   PetscCall(VecAXPY(grad, 1.0, c.b));
   PetscFunctionReturn(0);
@@ -171,7 +237,7 @@ std::size_t limit_log_gradient(std::vector<double>& u,
   return count;
 }
 
-HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& options) {
+HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& options, const parallel::Comm& comm) {
   validate(p);
   if (!(options.gradient_tolerance > 0.0))
     throw std::invalid_argument("gradient_tolerance must be > 0");
@@ -206,39 +272,54 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   for (double v : p.volume) mean_volume += v;
   mean_volume /= static_cast<double>(n);
 
-  QpContext ctx{&p, &u_star, 1.0 / mean_volume, nullptr, nullptr};
+  const MPI_Comm pc = petsc_comm(comm);
+  const Rows rows = rows_of(n, comm);
+  QpContext ctx{&p, &u_star, 1.0 / mean_volume, nullptr, nullptr, rows, &comm, {}, {}, nullptr, nullptr};
   const auto N = static_cast<PetscInt>(n);
 
-  // H = 2 scale (diag V + lambda L_A), L_A the face graph's Laplacian weighted by A_f.
+  // H = 2 scale (diag V + lambda L_A), L_A the face graph's Laplacian weighted by A_f; each
+  // rank sets its own rows only, so nothing is sent at assembly.
   MatOwner H;
-  std::vector<PetscInt> nnz(n, 1);
+  std::vector<PetscInt> d_nnz(rows.hi - rows.lo, 1), o_nnz(rows.hi - rows.lo, 0);
+  const auto count_entry = [&](std::size_t row, std::size_t col) {
+    if (!rows.owns(row)) return;
+    ++(rows.owns(col) ? d_nnz : o_nnz)[row - rows.lo];
+  };
   if (p.lambda > 0.0)
     for (const auto& [i, j] : p.faces) {
-      ++nnz[i];
-      ++nnz[j];
+      count_entry(i, j);
+      count_entry(j, i);
     }
-  check(MatCreateSeqAIJ(PETSC_COMM_SELF, N, N, 0, nnz.data(), &H.m), "MatCreateSeqAIJ");
+  check(MatCreate(pc, &H.m), "MatCreate");
+  check(MatSetSizes(H.m, rows.local(), rows.local(), N, N), "MatSetSizes");
+  check(MatSetType(H.m, MATAIJ), "MatSetType");
+  check(MatSeqAIJSetPreallocation(H.m, 0, d_nnz.data()), "MatSeqAIJSetPreallocation");
+  check(MatMPIAIJSetPreallocation(H.m, 0, d_nnz.data(), 0, o_nnz.data()), "MatMPIAIJSetPreallocation");
   check(MatSetOption(H.m, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE), "MatSetOption");
   const double s2 = 2.0 * ctx.scale;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = rows.lo; i < rows.hi; ++i) {
     const auto row = static_cast<PetscInt>(i);
     check(MatSetValue(H.m, row, row, s2 * p.volume[i], ADD_VALUES), "MatSetValue");
   }
+  const auto add_face = [&](std::size_t row, std::size_t col, double a) {
+    if (!rows.owns(row)) return;
+    const auto r = static_cast<PetscInt>(row), c = static_cast<PetscInt>(col);
+    check(MatSetValue(H.m, r, r, a, ADD_VALUES), "MatSetValue");
+    check(MatSetValue(H.m, r, c, -a, ADD_VALUES), "MatSetValue");
+  };
   if (p.lambda > 0.0)
     for (std::size_t k = 0; k < p.faces.size(); ++k) {
       const double a = s2 * p.lambda * face_weight(p, k);
-      const PetscInt idx[2] = {static_cast<PetscInt>(p.faces[k].first),
-                               static_cast<PetscInt>(p.faces[k].second)};
-      const PetscScalar block[4] = {a, -a, -a, a};
-      check(MatSetValues(H.m, 2, idx, 2, idx, block, ADD_VALUES), "MatSetValues");
+      add_face(p.faces[k].first, p.faces[k].second, a);
+      add_face(p.faces[k].second, p.faces[k].first, a);
     }
   check(MatAssemblyBegin(H.m, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   check(MatAssemblyEnd(H.m, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
   ctx.H = H.m;
 
-  // b = 2 scale lambda L_A u* (the gradient of J at v = 0), and the bounds.
+  // b = 2 scale lambda L_A u* (the gradient of J at v = 0), and the bounds, on this rank's rows.
   VecOwner b, v, lo, hi;
-  check(VecCreateSeq(PETSC_COMM_SELF, N, &b.v), "VecCreateSeq");
+  b.v = new_vector(pc, rows, n);
   check(VecDuplicate(b.v, &v.v), "VecDuplicate");
   check(VecDuplicate(b.v, &lo.v), "VecDuplicate");
   check(VecDuplicate(b.v, &hi.v), "VecDuplicate");
@@ -247,22 +328,53 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
     check(VecGetArray(b.v, &bs), "VecGetArray");
     check(VecGetArray(lo.v, &ls), "VecGetArray");
     check(VecGetArray(hi.v, &us), "VecGetArray");
-    for (std::size_t i = 0; i < n; ++i) {
-      bs[i] = 0.0;
-      ls[i] = u_lower[i] - u_star[i];
-      us[i] = u_upper[i] - u_star[i];
+    for (std::size_t i = rows.lo; i < rows.hi; ++i) {
+      bs[i - rows.lo] = 0.0;
+      ls[i - rows.lo] = u_lower[i] - u_star[i];
+      us[i - rows.lo] = u_upper[i] - u_star[i];
     }
     for (std::size_t k = 0; k < p.faces.size(); ++k) {
       const auto [i, j] = p.faces[k];
       const double r = s2 * p.lambda * face_weight(p, k) * (u_star[i] - u_star[j]);
-      bs[i] += r;
-      bs[j] -= r;
+      if (rows.owns(i)) bs[i - rows.lo] += r;
+      if (rows.owns(j)) bs[j - rows.lo] -= r;
     }
     check(VecRestoreArray(hi.v, &us), "VecRestoreArray");
     check(VecRestoreArray(lo.v, &ls), "VecRestoreArray");
     check(VecRestoreArray(b.v, &bs), "VecRestoreArray");
   }
   ctx.b = b.v;
+
+  // The objective's faces and the values of v they need: on one rank all of them, in v
+  // itself; over several, this rank's rows and their neighbours on other ranks, gathered.
+  ctx.place.assign(n, -1);
+  std::vector<PetscInt> needed;
+  for (std::size_t i = rows.lo; i < rows.hi; ++i) {
+    ctx.place[i] = static_cast<PetscInt>(needed.size());
+    needed.push_back(static_cast<PetscInt>(i));
+  }
+  for (std::size_t k = 0; k < p.faces.size(); ++k) {
+    const auto [i, j] = p.faces[k];
+    if (!rows.owns(i)) continue;
+    ctx.faces_here.push_back(k);
+    if (ctx.place[j] < 0) {
+      ctx.place[j] = static_cast<PetscInt>(needed.size());
+      needed.push_back(static_cast<PetscInt>(j));
+    }
+  }
+  ScatterOwner scatter;
+  VecOwner near;
+  if (comm.distributed()) {
+    IsOwner is;
+    check(ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(needed.size()), needed.data(), PETSC_COPY_VALUES,
+                          &is.is),
+          "ISCreateGeneral");
+    check(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(needed.size()), &near.v), "VecCreateSeq");
+    check(VecScatterCreate(v.v, is.is, near.v, nullptr, &scatter.s), "VecScatterCreate");
+    ctx.scatter = scatter.s;
+    ctx.near = near.v;
+  }
+
   // The start: the unconstrained minimiser (the Helmholtz filter H v = -b, CG) projected onto
   // the bounds. From v = 0 (every leaf at its target) BNLS's active-set estimate frees leaves
   // a few layers at a time: 56 Newton steps (1.2 s) on the 316 x 316 lattice, against 21
@@ -276,7 +388,7 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
     check(VecDuplicate(b.v, &rhs.v), "VecDuplicate");
     check(VecCopy(b.v, rhs.v), "VecCopy");
     check(VecScale(rhs.v, -1.0), "VecScale");
-    check(KSPCreate(PETSC_COMM_SELF, &filter), "KSPCreate");
+    check(KSPCreate(pc, &filter), "KSPCreate");
     const PetscErrorCode code = [&] {
       PetscCall(KSPSetOperators(filter, H.m, H.m));
       PetscCall(KSPSetType(filter, KSPCG));
@@ -310,7 +422,7 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   //         the two bounds equal (not investigated further);
   //   blmvm a line-search failure.
   TaoOwner tao;
-  check(TaoCreate(PETSC_COMM_SELF, &tao.t), "TaoCreate");
+  check(TaoCreate(pc, &tao.t), "TaoCreate");
   check(TaoSetType(tao.t, TAOBNLS), "TaoSetType");
   check(TaoSetSolution(tao.t, v.v), "TaoSetSolution");
   check(TaoSetObjectiveAndGradient(tao.t, nullptr, objective_and_gradient, &ctx),
@@ -353,37 +465,32 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   report.tao_reason_name = TaoConvergedReasons[reason];
   report.converged = reason > 0;
 
-  // ln h, the bounds snapped exactly, and the projected gradient recomputed here.
+  // ln h, the bounds snapped exactly, and the projected gradient recomputed here, on every
+  // rank from the whole of v and of the gradient.
   VecOwner grad;
   check(VecDuplicate(v.v, &grad.v), "VecDuplicate");
   PetscReal f = 0.0;
   check(objective_and_gradient(tao.t, v.v, &f, grad.v, &ctx), "the objective");
+  const std::vector<double> x = gathered(v.v), gs = gathered(grad.v);
   report.u_qp.resize(n);
-  const PetscScalar *x, *gs, *ls, *us;
-  check(VecGetArrayRead(v.v, &x), "VecGetArrayRead");
-  check(VecGetArrayRead(grad.v, &gs), "VecGetArrayRead");
-  check(VecGetArrayRead(lo.v, &ls), "VecGetArrayRead");
-  check(VecGetArrayRead(hi.v, &us), "VecGetArrayRead");
   double pg_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
+    const double ls = u_lower[i] - u_star[i], us = u_upper[i] - u_star[i];  // as lo and hi hold them
     double pg = gs[i];
-    if (x[i] >= us[i]) {
+    if (x[i] >= us) {
       report.u_qp[i] = u_upper[i];
       pg = std::max(pg, 0.0);  // at the upper bound only an increase is blocked
-    } else if (x[i] <= ls[i]) {
+    } else if (x[i] <= ls) {
       report.u_qp[i] = u_lower[i];
       pg = std::min(pg, 0.0);
     } else {
       report.u_qp[i] = std::clamp(x[i] + u_star[i], u_lower[i], u_upper[i]);
     }
-    if (ls[i] >= us[i]) pg = 0.0;  // the two bounds coincide (a raised target, the cap)
+    if (ls >= us) pg = 0.0;  // the two bounds coincide (a raised target, the cap)
     pg_max = std::max(pg_max, std::abs(pg));
   }
-  check(VecRestoreArrayRead(hi.v, &us), "VecRestoreArrayRead");
-  check(VecRestoreArrayRead(lo.v, &ls), "VecRestoreArrayRead");
-  check(VecRestoreArrayRead(grad.v, &gs), "VecRestoreArrayRead");
-  check(VecRestoreArrayRead(v.v, &x), "VecRestoreArrayRead");
   report.projected_gradient_max = pg_max;
+  report.objective = f;
 
   result.h.resize(n);
   for (std::size_t i = 0; i < n; ++i) result.h[i] = std::exp(report.u_qp[i]);
@@ -392,11 +499,11 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
   return result;
 }
 
-HFieldResult solve_h_field(const HFieldProblem& p, const HFieldOptions& options) {
+HFieldResult solve_h_field(const HFieldProblem& p, const HFieldOptions& options, const parallel::Comm& comm) {
   validate(p);
   ensure_petsc();  // PETSc's one-off initialisation is not the solve's cost
   const auto t0 = Clock::now();
-  HFieldResult result = solve_h_field_qp(p, options);
+  HFieldResult result = solve_h_field_qp(p, options, comm);
   HFieldReport& report = result.report;
   const auto t1 = Clock::now();
   std::vector<double> u = report.u_qp;

@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "parallel/comm.hpp"
+
 namespace ignis::coupling {
 
 struct HFieldProblem {
@@ -60,6 +62,7 @@ struct HFieldReport {
   bool converged = false;
   // max_i |projected gradient of J|_i at the QP solution, computed here, not by TAO.
   double projected_gradient_max = 0.0;
+  double objective = 0.0;          // J at the QP solution
   std::size_t raised_targets = 0;  // leaves whose h_target < h_min, raised to h_min
   std::size_t limited = 0;         // leaves the gradient-limiting pass lowered
   double qp_seconds = 0.0;         // wall time of assembly and TAO solve
@@ -78,12 +81,19 @@ struct HFieldResult {
 // is raised to h_min (the finest h allowed is what a leaf asking for finer gets), counted in
 // report.raised_targets. Does not throw if TAO stops unconverged: report.converged says so,
 // and the limiting pass still makes every bound and face ratio hold.
-// Initialises PETSc (ensure_petsc) on first use; serial (PETSC_COMM_SELF). TAO reads PETSc's
-// options under the prefix h_field_ (-h_field_tao_monitor, -h_field_tao_type, ...).
-HFieldResult solve_h_field(const HFieldProblem& problem, const HFieldOptions& options = {});
+// Initialises PETSc (ensure_petsc) on first use. TAO reads PETSc's options under the prefix
+// h_field_ (-h_field_tao_monitor, -h_field_tao_type, ...).
+// Over the ranks of `comm` (a collective call: every rank passes the same problem, as every
+// rank of a distributed run holds the same forest), the QP's matrix, vectors, KSP and TAO live
+// on that communicator, each rank owning a contiguous block of the leaves' rows; the solution
+// is gathered and the limiting pass repeated on every rank, so every rank returns the same h.
+// It equals the serial one within the solver's tolerance (the ranks sum in other orders).
+HFieldResult solve_h_field(const HFieldProblem& problem, const HFieldOptions& options = {},
+                           const parallel::Comm& comm = {});
 
 // The bound-constrained QP alone: ln h before limiting, with the report's TAO fields set.
-HFieldResult solve_h_field_qp(const HFieldProblem& problem, const HFieldOptions& options = {});
+HFieldResult solve_h_field_qp(const HFieldProblem& problem, const HFieldOptions& options = {},
+                              const parallel::Comm& comm = {});
 
 // The gradient-limiting pass on u = ln h in place: u_i <- min(u_i, u_j + ln g) over faces to
 // the fixed point. Returns how many entries it lowered. Expects a validated problem's faces.

@@ -1,8 +1,9 @@
 // The distributed run (parallel/domain.hpp) under mpirun -np 1 and -np 2: the halo holds
 // every particle within the kernel's reach of a rank's own while particles cross rank
 // boundaries (and periodic ones), the partition balances its weights, and 2D and 3D runs
-// over the ranks (flyers, a periodic slice, Sedov's periodic box) give the serial run's
-// gauges, burn, state and conservation to round-off.
+// over the ranks (flyers, every resolution mode, a periodic slice, Sedov's periodic box)
+// give the serial run's gauges, burn, state and conservation to round-off, and the PETSc h
+// field solved over the ranks is the serial one.
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <omp.h>
@@ -16,6 +17,7 @@
 #include <set>
 #include <tuple>
 
+#include "coupling/h_field.hpp"
 #include "parallel/domain.hpp"
 #include "particles/ghosts.hpp"
 #include "src/deck/config.hpp"
@@ -393,6 +395,76 @@ TEST(DistributedRun, RegularisedRunGivesTheSerialGaugesBurnAndConservation) {
   const auto ranks = run<2>(deck, world(), true, true);
   expect_same(serial, ranks);
   EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+}
+
+// Mode grid (section 6.1.1's d) over the ranks: every particle remapped every 20 steps (3
+// times) on leaves whose spacing the PETSc h field gives, solved over the same ranks.
+TEST(DistributedRun, GridRegularisedRunGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_grid",
+                                      {"resolution.mode=grid", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                                       "resolution.base_d_over_dx=4", "resolution.regularise_every=20"});
+  const auto serial = run<2>(deck, {}, false);
+  const auto ranks = run<2>(deck, world(), true, true);
+  expect_same(serial, ranks);
+  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+}
+
+// A 40 x 30 lattice of leaves with volumes in [0.5, 1.5], a band of targets below h_min
+// (raised to it) and coarser ones elsewhere, face weights in [0.6, 1.4]; `capped` adds a
+// previous field, which makes lower bounds active too.
+coupling::HFieldProblem banded_lattice(bool capped) {
+  constexpr std::size_t nx = 40, ny = 30;
+  coupling::HFieldProblem q;
+  q.h_min = 1e-3;
+  q.lambda = 3.0;
+  for (std::size_t i = 0; i < nx * ny; ++i) {
+    const double s = std::sin(static_cast<double>(i));
+    q.volume.push_back(1.0 + 0.5 * s);
+    const std::size_t x = i % nx;
+    q.h_target.push_back(x >= 12 && x < 14 ? q.h_min * (0.6 + 0.3 * s) : q.h_min * (1.0 + 3.5 * (1.0 + std::sin(0.7 * i))));
+    if (capped) q.h_previous.push_back(q.h_min * (2.0 + std::cos(1.3 * i)));
+    if (x + 1 < nx) q.faces.emplace_back(i, i + 1);
+    if (i + nx < nx * ny) q.faces.emplace_back(i, i + nx);
+  }
+  for (std::size_t k = 0; k < q.faces.size(); ++k) q.face_weight.push_back(1.0 + 0.4 * std::cos(static_cast<double>(k)));
+  return q;
+}
+
+// The h field solved over the ranks against the same problem solved on this rank alone.
+// Each solve stops at a projected gradient of 2-norm <= 1e-9 sqrt(n) = 3.5e-8, and J's
+// Hessian is at least 2 min V / mean V >= 1 on every direction, so each QP solution lies
+// within 3.5e-8 of the exact one in ln h: the two within 1e-7. The limiting pass (a minimum
+// over paths of u_j + hops ln g) moves no leaf's ln h by more than the largest difference
+// it is given, so h agrees within 1e-7 relative too. Every rank must return the same field.
+TEST(HFieldOverRanks, GivesTheSerialFieldOnEveryRank) {
+  const parallel::Comm comm = world();
+  for (bool capped : {false, true}) {
+    const coupling::HFieldProblem q = banded_lattice(capped);
+    const coupling::HFieldResult alone = coupling::solve_h_field(q);
+    const coupling::HFieldResult over = coupling::solve_h_field(q, {}, comm);
+    ASSERT_TRUE(alone.report.converged) << alone.report.tao_reason_name;
+    ASSERT_TRUE(over.report.converged) << over.report.tao_reason_name;
+    EXPECT_LE(over.report.projected_gradient_max, 1e-9 * std::sqrt(static_cast<double>(q.volume.size())));
+    EXPECT_GT(over.report.raised_targets, 0u);
+    // J is flat at its minimum: within 1e-7 in ln h, J agrees to ~1e-14 of itself.
+    EXPECT_NEAR(over.report.objective, alone.report.objective, 1e-10 * alone.report.objective);
+    EXPECT_GT(alone.report.objective, 0.0);
+    const std::size_t n = q.volume.size();
+    std::vector<double> lowest = over.h, highest = over.h;
+    comm.min(lowest);
+    comm.max(highest);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(lowest[i], highest[i]) << "leaf " << i << ": the ranks' fields differ";
+      EXPECT_NEAR(over.report.u_qp[i], alone.report.u_qp[i], 1e-7) << "leaf " << i << (capped ? " (capped)" : "");
+      EXPECT_NEAR(over.h[i] / alone.h[i], 1.0, 1e-7) << "leaf " << i;
+      EXPECT_GE(over.h[i], q.h_min);
+      EXPECT_LE(over.h[i], std::max(q.h_target[i], q.h_min));
+    }
+    for (const auto& [i, j] : q.faces) {
+      EXPECT_LE(over.h[j], q.g * over.h[i] * (1 + 1e-12)) << "face " << i << "-" << j;
+      EXPECT_LE(over.h[i], q.g * over.h[j] * (1 + 1e-12)) << "face " << i << "-" << j;
+    }
+  }
 }
 
 // The flyer and pellet as a periodic slice, 1.2 mm along y and 0.375 mm along x: the curve

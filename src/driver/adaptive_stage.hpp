@@ -10,7 +10,7 @@
 // The forest is built anew from the particles at each regularisation; a checkpoint keeps
 // only the last one's leaves (for the snapshots) and the burn-rate record. In a distributed
 // run every rank builds the same forest and re-zones its own share on it
-// (coupling::Sharing); mode grid's h field stays serial.
+// (coupling::Sharing); mode grid's h field is solved over the same ranks.
 #pragma once
 #include <fmt/format.h>
 
@@ -103,7 +103,7 @@ struct AdaptiveRegularisation : Stage<D> {
     comm.max(banded);
     band.assign(banded.begin(), banded.end());
     std::vector<double> spacing;
-    if (zoning == Zoning::grid) spacing = h_field_spacing(forest);
+    if (zoning == Zoning::grid) spacing = h_field_spacing(forest, comm);
     leaf_h.resize(forest.size());
     for (std::size_t k = 0; k < forest.size(); ++k)
       leaf_h[k] = settings.h_over_dx * (spacing.empty() ? forest.leaf(k).size / settings.per_leaf : spacing[k]);
@@ -199,7 +199,7 @@ struct AdaptiveRegularisation : Stage<D> {
 
   // Mode d: the particle spacing per leaf from the smoothing-length field, the leaves'
   // own h (eta times their level's spacing) as targets, face neighbours' h within 1.25.
-  std::vector<double> h_field_spacing(const grid::Forest<D>& f) const {
+  std::vector<double> h_field_spacing(const grid::Forest<D>& f, const parallel::Comm& comm) const {
     coupling::HFieldProblem q;
     for (std::size_t k = 0; k < f.size(); ++k) {
       q.volume.push_back(std::pow(f.leaf(k).size, D));
@@ -208,7 +208,7 @@ struct AdaptiveRegularisation : Stage<D> {
     q.h_min = settings.h_over_dx * settings.fine_spacing;
     for (const auto& face : f.faces()) q.faces.emplace_back(face.low, face.high);
     q.lambda = settings.tree_size();
-    const coupling::HFieldResult h = coupling::solve_h_field(q);
+    const coupling::HFieldResult h = coupling::solve_h_field(q, {}, comm);
     std::vector<double> spacing(f.size());
     for (std::size_t k = 0; k < f.size(); ++k) spacing[k] = h.h[k] / settings.h_over_dx;
     return spacing;

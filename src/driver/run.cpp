@@ -93,9 +93,6 @@ void check_distributable(const RunConfig& cfg) {
   auto refuse = [](const std::string& what) {
     throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
   };
-  using R = RunConfig::Resolution;
-  if (cfg.resolution == R::grid)
-    refuse("has no PETSc h field over the ranks yet (resolution.mode must not be \"grid\")");
   if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
