@@ -6,9 +6,12 @@
 // The partition's leaves are cut = reach + 2 skin wide: at its last migration every particle
 // lay in one of its owner's leaves, and it is migrated again before it strays more than
 // `skin` from them (must_migrate, which predicts the step's drift). Two particles within
-// reach then lie in leaves that touch, so the other rank is in this rank's ghost layer, and
-// a particle is sent to a neighbour when it lies within reach + skin of one of that
-// neighbour's leaves next to it. The halo is chosen anew at every evaluation from the
+// reach then lie in leaves that touch, so the other rank is in this rank's ghost layer. At
+// every evaluation each rank tells its neighbours the box and the largest h of its particles
+// in each leaf they see (and of its strays), and a particle a is sent to a neighbour when it
+// lies within (h_a + that h) of such a box next to it: the pairs' reach, however fine the
+// particles are against the leaves. A stage's halo (fill_deep) is every particle within
+// reach + skin of a neighbour's leaves. The halo is chosen anew at every evaluation from the
 // positions of then; particles change ranks only at migrations, which reorder them and
 // cost one evaluation (Simulation::step).
 //
@@ -66,6 +69,9 @@ struct Decomposition : sph::Halo<D> {
   virtual const DomainStats& stats() const = 0;
   // Whether this rank owns a particle at x.
   virtual bool owns(const sph::Vec<D>& x) const = 0;
+  // A halo of every particle within reach + skin of this rank's leaves, for a stage that
+  // needs more than the pairs (a regularisation's sites near the boundary). Collective.
+  virtual void fill_deep(sph::ParticleSet<D>& p) = 0;
   // A checkpoint's particles: every rank's real particles in one file at `path`, in rank
   // order (Domain::read_particles reads it back on any number of ranks), and after them
   // each rank's `state`, the bytes that restore it exactly on as many ranks
@@ -273,20 +279,8 @@ class Domain final : public Decomposition<D> {
   }
 
   // --- the halo (particles/halo.hpp) ---
-  void fill(Set& p) override {
-    previous_ = std::move(now_);
-    now_ = plan(p);
-    exchange_counts(now_);
-    const std::size_t n = p.n_real;
-    resize_present(p, n + now_.total);
-    p.origin.resize(now_.total);
-    p.image.assign(now_.total, sph::GhostImage<D>{});
-    for (std::size_t k = 0; k < now_.total; ++k) p.origin[k] = static_cast<std::uint32_t>(n + k);
-    p.n_halo = now_.total;
-    send_state(p, now_);
-    ++stats_.fills;
-    stats_.halo_particles += static_cast<double>(now_.total);
-  }
+  void fill(Set& p) override { fill_with(p, plan(p)); }
+  void fill_deep(Set& p) override { fill_with(p, deep_plan(p)); }
   void refill(Set& p) override { send_state(p, now_); }
   void refresh(std::byte* data, std::size_t bytes, bool previous) override {
     const Plan& pl = previous ? previous_ : now_;
@@ -315,6 +309,21 @@ class Domain final : public Decomposition<D> {
     void archive(io::Archive& a) { a & ranks & send & recv & n_real & total; }
   };
 
+  void fill_with(Set& p, Plan next) {
+    previous_ = std::move(now_);
+    now_ = std::move(next);
+    exchange_counts(now_);
+    const std::size_t n = p.n_real;
+    resize_present(p, n + now_.total);
+    p.origin.resize(now_.total);
+    p.image.assign(now_.total, sph::GhostImage<D>{});
+    for (std::size_t k = 0; k < now_.total; ++k) p.origin[k] = static_cast<std::uint32_t>(n + k);
+    p.n_halo = now_.total;
+    send_state(p, now_);
+    ++stats_.fills;
+    stats_.halo_particles += static_cast<double>(now_.total);
+  }
+
   std::uint64_t exclusive_sum(std::uint64_t n) const {
     std::uint64_t before = 0;
     MPI_Exscan(&n, &before, 1, MPI_UINT64_T, MPI_SUM, comm_.get());
@@ -335,7 +344,26 @@ class Domain final : public Decomposition<D> {
   // A neighbour's leaf next to one of this rank's.
   struct Adjacent {
     std::uint32_t neighbour;
+    std::uint32_t ghost;  // its place in that neighbour's ghosts
     grid::Box<D> box;
+  };
+  // The box of a rank's particles in one of its leaves (or of its strays) and their largest
+  // h; h = 0: none.
+  struct Extent {
+    grid::Box<D> box;
+    double h = 0;
+    Extent() {
+      box.lo.fill(std::numeric_limits<double>::infinity());
+      box.hi.fill(-std::numeric_limits<double>::infinity());
+    }
+    void add(const sph::Vec<D>& x, double hx) {
+      for (int k = 0; k < D; ++k) {
+        box.lo[k] = std::min(box.lo[k], x[k]);
+        box.hi[k] = std::max(box.hi[k], x[k]);
+      }
+      h = std::max(h, hx);
+    }
+    static constexpr std::size_t kDoubles = 2 * D + 1;
   };
 
   static Point point(const sph::Vec<D>& x) {
@@ -410,8 +438,8 @@ class Domain final : public Decomposition<D> {
       for (std::uint32_t m : neighbours_[i].mirrors) {
         const grid::Box<D>& own = partition_->leaves()[m];
         mirror_boxes_.push_back(own);
-        for (const auto& g : neighbours_[i].ghosts)
-          if (touch(own, g)) adjacent_[m].push_back({i, g});
+        for (std::uint32_t k = 0; k < neighbours_[i].ghosts.size(); ++k)
+          if (touch(own, neighbours_[i].ghosts[k])) adjacent_[m].push_back({i, k, neighbours_[i].ghosts[k]});
       }
   }
 
@@ -431,9 +459,89 @@ class Domain final : public Decomposition<D> {
     return mean > 0 && heaviest > (1.0 + imbalance_) * mean;
   }
 
-  // The halo of this rank's particles now: each goes to the neighbours whose leaves lie
-  // within reach + skin of it (those next to its leaf; all of them for a stray).
-  Plan plan(const Set& p) const {
+  // The halo of an evaluation: a particle a goes to a neighbour that may hold a partner b,
+  // |x_a - x_b| < h_a + h_b (the neighbour search's pairs), judged by the box and the
+  // largest h of that neighbour's particles in each of its leaves next to a's (and of its
+  // strays), exchanged first. Leaves are sized by the largest kernel of the run; where the
+  // particles are finer than that (an adaptive run's band) the halo is as deep as their own
+  // kernels, not the leaves' reach + skin.
+  Plan plan(const Set& p) {
+    std::vector<long> leaf(p.n_real);
+    for (std::size_t a = 0; a < p.n_real; ++a) leaf[a] = partition_->local_leaf(point(p.x[a]));
+    exchange_extents(p, leaf);
+    Plan pl;
+    pl.n_real = p.n_real;
+    for (const auto& n : neighbours_) pl.ranks.push_back(n.rank);
+    pl.send.resize(pl.ranks.size());
+    pl.recv.assign(pl.ranks.size(), 0);
+    std::vector<std::uint32_t> last(pl.ranks.size(), std::numeric_limits<std::uint32_t>::max());
+    auto offer = [&](std::uint32_t a, std::uint32_t i, const Extent& e, const Point& x) {
+      if (last[i] != a && e.h > 0 && distance(e.box, x) < (p.h[a] + e.h) * kReachMargin) {
+        pl.send[i].push_back(a);
+        last[i] = a;
+      }
+    };
+    for (std::uint32_t a = 0; a < p.n_real; ++a) {
+      const Point x = point(p.x[a]);
+      if (leaf[a] >= 0) {
+        for (const auto& adj : adjacent_[static_cast<std::size_t>(leaf[a])])
+          offer(a, adj.neighbour, extents_[adj.neighbour][adj.ghost], x);
+      } else {
+        for (std::uint32_t i = 0; i < neighbours_.size(); ++i)
+          for (std::uint32_t k = 0; k < neighbours_[i].ghosts.size(); ++k) offer(a, i, extents_[i][k], x);
+      }
+      for (std::uint32_t i = 0; i < neighbours_.size(); ++i) offer(a, i, extents_[i].back(), x);  // its strays
+    }
+    return pl;
+  }
+
+  // To each neighbour, the extents of this rank's particles in the leaves it sees (in the
+  // order of its ghosts, p4est's mirror order) and of its strays; from each, the same of its.
+  void exchange_extents(const Set& p, const std::vector<long>& leaf) {
+    std::vector<Extent> mine(partition_->leaves().size());
+    Extent strays;
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      (leaf[a] >= 0 ? mine[static_cast<std::size_t>(leaf[a])] : strays).add(p.x[a], p.h[a]);
+    constexpr std::size_t m = Extent::kDoubles;
+    auto put = [](const Extent& e, double* out) {
+      for (int k = 0; k < D; ++k) {
+        out[k] = e.box.lo[k];
+        out[D + k] = e.box.hi[k];
+      }
+      out[2 * D] = e.h;
+    };
+    std::vector<std::vector<double>> out(neighbours_.size()), in(neighbours_.size());
+    std::vector<MPI_Request> req;
+    for (std::size_t i = 0; i < neighbours_.size(); ++i) {
+      const auto& n = neighbours_[i];
+      out[i].resize(m * (n.mirrors.size() + 1));
+      for (std::size_t j = 0; j < n.mirrors.size(); ++j) put(mine[n.mirrors[j]], out[i].data() + m * j);
+      put(strays, out[i].data() + m * n.mirrors.size());
+      in[i].resize(m * (n.ghosts.size() + 1));
+      req.emplace_back();
+      MPI_Irecv(in[i].data(), static_cast<int>(in[i].size()), MPI_DOUBLE, n.rank, kExtentTag, comm_.get(), &req.back());
+      req.emplace_back();
+      MPI_Isend(out[i].data(), static_cast<int>(out[i].size()), MPI_DOUBLE, n.rank, kExtentTag, comm_.get(), &req.back());
+      stats_.bytes_sent += static_cast<double>(out[i].size() * sizeof(double));
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    extents_.assign(neighbours_.size(), {});
+    for (std::size_t i = 0; i < neighbours_.size(); ++i) {
+      extents_[i].resize(neighbours_[i].ghosts.size() + 1);
+      for (std::size_t j = 0; j < extents_[i].size(); ++j) {
+        const double* e = in[i].data() + m * j;
+        for (int k = 0; k < D; ++k) {
+          extents_[i][j].box.lo[k] = e[k];
+          extents_[i][j].box.hi[k] = e[D + k];
+        }
+        extents_[i][j].h = e[2 * D];
+      }
+    }
+  }
+
+  // The deep halo (fill_deep): each particle to the neighbours whose leaves lie within
+  // reach + skin of it (those next to its leaf; all of them for a stray).
+  Plan deep_plan(const Set& p) const {
     Plan pl;
     pl.n_real = p.n_real;
     for (const auto& n : neighbours_) pl.ranks.push_back(n.rank);
@@ -614,7 +722,7 @@ class Domain final : public Decomposition<D> {
     p = std::move(kept);
   }
 
-  static constexpr int kCountTag = 7101, kDataTag = 7102;
+  static constexpr int kCountTag = 7101, kDataTag = 7102, kExtentTag = 7103;
   Comm comm_;
   Point lo_, hi_;
   double imbalance_, reach_ = 0, skin_ = 0;
@@ -623,6 +731,7 @@ class Domain final : public Decomposition<D> {
   std::unique_ptr<grid::Partition<D>> partition_;
   std::vector<typename grid::Partition<D>::Neighbour> neighbours_;
   std::vector<std::vector<Adjacent>> adjacent_;
+  std::vector<std::vector<Extent>> extents_;  // per neighbour: per ghost, then its strays
   std::vector<grid::Box<D>> mirror_boxes_;
   std::uint64_t present_ = ~0ull;
   Plan now_, previous_;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <cmath>
@@ -54,13 +55,13 @@ sph::ParticleSet<2> sheared_lattice(int n, double dx, double shear) {
 
 struct Located {
   std::uint64_t id;
-  double x, y;
+  double x, y, h;
 };
 
 // Every rank's real particles, on every rank.
 std::vector<Located> gather(const sph::ParticleSet<2>& p) {
   std::vector<Located> mine;
-  for (std::size_t a = 0; a < p.n_real; ++a) mine.push_back({p.id[a], p.x[a][0], p.x[a][1]});
+  for (std::size_t a = 0; a < p.n_real; ++a) mine.push_back({p.id[a], p.x[a][0], p.x[a][1], p.h[a]});
   int n = static_cast<int>(mine.size() * sizeof(Located)), ranks = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   std::vector<int> counts(static_cast<std::size_t>(ranks)), at(static_cast<std::size_t>(ranks) + 1, 0);
@@ -122,6 +123,53 @@ TEST(Halo, HoldsEveryParticleWithinReachWhileParticlesCrossRanks) {
     EXPECT_GT(d.stats().migrations, 2) << "the shear should have moved particles across";
   }
   EXPECT_EQ(migrations, d.stats().migrations);
+}
+
+// Fine particles beside coarse ones (h 4x larger for x > L / 2, as an adaptive run's band
+// beside its coarse region): the leaves are sized by the coarse kernel, and the halo of an
+// evaluation must still hold every partner b of a rank's own a, |x_a - x_b| < h_a + h_b
+// (exact: a set test, after every migration while the columns shear), while being smaller than
+// the halo of every particle within the leaves' reach + skin (fill_deep).
+TEST(Halo, HoldsEveryPairWhereTheKernelsAreFinerThanTheLeaves) {
+  const int n = 40;
+  const double dx = 0.01, L = n * dx;
+  sph::ParticleSet<2> p = sheared_lattice(n, dx, 0.0);
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    p.v[a] = {0.0, p.x[a][0]};  // the columns slide along y, across the ranks' boundary
+    if (p.x[a][0] > 0.5 * L) p.h[a] = 6.0 * dx;
+  }
+  parallel::Domain<2> d(world(), {0.0, 0.0}, {L, L}, 2.0 * 6.0 * dx * 1.05, 0.1);
+  d.distribute(p);
+  const double dt = 0.3 * 1.5 * dx / L;
+  sph::Rates<2> r;
+  double tight = 0, deep = 0;
+  for (int step = 0; step < 40; ++step) {
+    r.dv.assign(p.n_real, sph::Vec<2>::Zero());
+    r.dx = std::vector<sph::Vec<2>>(p.v.begin(), p.v.begin() + static_cast<long>(p.n_real));
+    if (d.must_migrate(p, r, dt, 1000)) d.migrate(p);
+    p.drop_ghosts();
+    d.fill_deep(p);
+    deep += static_cast<double>(p.n_halo);
+    p.drop_ghosts();
+    d.fill(p);
+    tight += static_cast<double>(p.n_halo);
+    const auto all = gather(p);
+    std::set<std::uint64_t> here;
+    for (std::size_t a = 0; a < p.size(); ++a) here.insert(p.id[a]);
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      for (const auto& q : all)
+        if (std::hypot(q.x - p.x[a][0], q.y - p.x[a][1]) < p.h[a] + q.h) {
+          ASSERT_TRUE(here.count(q.id)) << "step " << step << ": partner " << q.id << " missing";
+        }
+    for (std::size_t a = 0; a < p.n_real; ++a) p.x[a] += dt * p.v[a];
+  }
+  tight = world().sum(tight);
+  deep = world().sum(deep);
+  if (world().distributed()) {
+    EXPECT_GT(d.stats().migrations, 0);
+    EXPECT_LT(tight, 0.75 * deep) << "the halo should follow the kernels, not the leaves";
+  }
+  std::printf("halo per fill: %.0f by the kernels, %.0f by the leaves\n", tight / 40, deep / 40);
 }
 
 // The same over a box periodic along both axes, the columns sliding along y through its

@@ -130,17 +130,18 @@ class Simulation {
     if (a < quiet.size()) quiet[a] = 0;
   }
 
-  // After a stage changed the particle set: its rates anew.
-  // A stage's view of the other ranks' particles within the kernel's reach: the halo after
-  // the real particles (no images until the next evaluation), and which positions this rank
-  // owns. Collective; one process has no halo and owns everything.
+  // A stage's view of the other ranks' particles within the largest kernel's reach (and
+  // the skin) of this rank's leaves: the halo after the real particles (no images until the
+  // next evaluation), and which positions this rank owns. Collective; one process has no
+  // halo and owns everything.
   void fill_halo() {
     if (!domain_) return;
     scene_.particles.drop_ghosts();
-    domain_->fill(scene_.particles);
+    domain_->fill_deep(scene_.particles);
   }
   bool owns(const sph::Vec<D>& x) const { return !domain_ || domain_->owns(x); }
 
+  // After a stage changed the particle set: its rates anew.
   void reevaluate() {
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     settle_failures();
