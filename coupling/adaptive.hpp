@@ -282,6 +282,9 @@ struct AdaptReport {
   std::size_t before = 0, after = 0, remapped = 0, created = 0;
   std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves (mode e leaves them)
   std::size_t filled = 0;    // empty leaves remapped because a remapped particle's cell reaches them
+  // This rank's particles left as they were: new particle i < kept.size() is old kept[i];
+  // the created ones follow them.
+  std::vector<std::uint32_t> kept;
 };
 
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
@@ -448,6 +451,7 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   p = sph::subset(p, kept);
   sph::append(p, fresh);
   r.after = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));
+  r.kept = std::move(kept);
   return r;
 }
 

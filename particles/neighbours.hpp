@@ -334,11 +334,12 @@ std::uint64_t morton_key(const Eigen::Array<std::uint32_t, D, 1>& c, int bits) {
 }
 
 // Reorders the real particles (no ghosts present) along a Morton curve, so that neighbours
-// in space are near in memory. Ties keep their order: the result is deterministic.
+// in space are near in memory. Ties keep their order: the result is deterministic. Returns
+// the permutation: new particle i is old particle perm[i].
 template <int D>
-void sort_along_curve(ParticleSet<D>& p) {
+std::vector<std::uint32_t> sort_along_curve(ParticleSet<D>& p) {
   const std::size_t n = p.size();
-  if (n < 2) return;
+  if (n < 2) return std::vector<std::uint32_t>(n, 0u);
   constexpr int bits = D == 1 ? 63 : (D == 2 ? 31 : 21);
   Vec<D> lo = p.x[0], hi = p.x[0];
   for (const auto& x : p.x) {
@@ -362,6 +363,7 @@ void sort_along_curve(ParticleSet<D>& p) {
   std::stable_sort(perm.begin(), perm.end(),
                    [&key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
   p.permute(perm);
+  return perm;
 }
 
 }  // namespace ignis::sph

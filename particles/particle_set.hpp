@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "particles/fields.hpp"
@@ -159,15 +160,23 @@ struct ParticleSet {
   }
 };
 
-// The real particles `keep` of p (ghosts dropped), in that order.
+// The particles `keep` of p (real or ghost entries), in that order, as real particles: a
+// gather of each field, so that a small subset of a large set costs only its own size.
 template <int D>
 ParticleSet<D> subset(const ParticleSet<D>& p, const std::vector<std::uint32_t>& keep) {
-  ParticleSet<D> q = p;
-  q.permute(keep);
-  q.resize_storage(keep.size());
+  ParticleSet<D> q;
+  for_each_field(q, [&](const auto& f, auto& to) {
+    using T = typename std::remove_reference_t<decltype(to)>::value_type;
+    const auto& from = p.*(f.member);
+    if (from.empty()) {
+      if (!f.optional) to.assign(keep.size(), zero_value<T>());
+      return;
+    }
+    to.resize(keep.size());
+    for (std::size_t i = 0; i < keep.size(); ++i) to[i] = from[keep[i]];
+  });
   q.n_real = keep.size();
-  q.origin.clear();
-  q.image.clear();
+  q.next_id = p.next_id;
   return q;
 }
 

@@ -29,8 +29,27 @@ struct RestRegion {
   std::size_t skipped = 0;          // in this evaluation
   double evaluated = 0, skipped_total = 0;  // particle-evaluations over the run
 
-  // Nothing is known after the particles are reordered.
+  // Nothing is known once the particles changed (a stage, a migration).
   void forget() { quiet.clear(); }
+  // The same particles reordered (new particle i is old perm[i]): what was known of each
+  // stays known.
+  void follow(const std::vector<std::uint32_t>& perm) {
+    if (quiet.size() != perm.size()) return forget();
+    std::vector<std::uint8_t> moved(perm.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) moved[i] = quiet[perm[i]];
+    quiet = std::move(moved);
+  }
+  // Some particles kept (new particle i < kept.size() is old kept[i]), others new after
+  // them, n_real in all (a regularisation): the kept ones' state is unchanged, the new ones
+  // are not known at rest.
+  void keep(const std::vector<std::uint32_t>& kept, std::size_t n_real) {
+    std::vector<std::uint8_t> now(n_real, 0);
+    for (std::size_t i = 0; i < kept.size() && i < n_real; ++i) {
+      if (kept[i] >= quiet.size()) return forget();
+      now[i] = quiet[kept[i]];
+    }
+    quiet = std::move(now);
+  }
   const std::uint8_t* mask() const { return enabled && skipped > 0 ? skip.data() : nullptr; }
   // The particles the last step left bit for bit as they were: quiet at the last
   // evaluation (v = 0 and every rate zero); nullptr when that is not known. Known whether or

@@ -168,13 +168,14 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   if (!w.reevaluating) record_evaluated(p);
 }
 
-// Reorders the particles along the space-filling curve and evaluates the rates anew.
+// Reorders the particles along the space-filling curve and evaluates the rates anew. What
+// w.rest knows of the particles at rest follows them through the sort: a caller that
+// changed the particles since the last evaluation forgets it first (or keeps what holds).
 template <int D, class Derive>
 void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
                        const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
-  sort_along_curve(p);
-  w.rest.forget();
+  w.rest.follow(sort_along_curve(p));
   w.steps_since_sort = 0;
   evaluate(p, w, prm, bc, derive);
 }
@@ -183,17 +184,20 @@ void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& 
 // hand particles to other ranks) and evaluates the rates anew at the state of the last
 // evaluation: the rates are those of before, to round-off, and P and c stay those of now.
 // Without a recorded state (1D), at the current one.
+// `reorder` may change the particle set (a migration): what is known at rest is forgotten,
+// unless `same_particles` says it only reorders them (the periodic sort).
 template <int D, class Derive, class Reorder>
 void reorder_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
-                          const Boundaries<D>& bc, Derive&& derive, Reorder&& reorder) {
+                          const Boundaries<D>& bc, Derive&& derive, Reorder&& reorder,
+                          bool same_particles = false) {
   p.drop_ghosts();
   reorder(p);
+  if (!same_particles) w.rest.forget();
   if (p.evaluated.size() != p.n_real) {
     sort_and_evaluate(p, w, prm, bc, derive);
     return;
   }
-  sort_along_curve(p);
-  w.rest.forget();
+  w.rest.follow(sort_along_curve(p));
   w.steps_since_sort = 0;
   const std::vector<double> P(p.P.begin(), p.P.begin() + static_cast<long>(p.n_real));
   const std::vector<double> c(p.c.begin(), p.c.begin() + static_cast<long>(p.n_real));
@@ -313,7 +317,7 @@ template <int D, class Derive, class Insert>
 void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
              const Boundaries<D>& bc, double dt, Derive&& derive, Insert&& insert) {
   if (w.sort_interval > 0 && ++w.steps_since_sort >= w.sort_interval)
-    reorder_and_evaluate(p, w, prm, bc, derive, [](ParticleSet<D>&) {});
+    reorder_and_evaluate(p, w, prm, bc, derive, [](ParticleSet<D>&) {}, true);
   const std::size_t n = p.n_real;
   const double h = 0.5 * dt;
   const bool strength = p.has_strength();

@@ -245,4 +245,17 @@ TEST(RestRegion, SkippingChangesNothingWhenZoned) {
                                   "rest_1d_ahead", 0.0);
 }
 
+// What is known at rest follows the particles through the periodic sorts and the
+// regularisations (the kept particles' state is unchanged; the new ones are not known at
+// rest): in 2D mode ahead with a regularisation every 10 steps, skipping still changes
+// nothing. Little is skipped (measured 0.001: the region at rest is coarse and within reach
+// of the band, as in 1D above), but something is (> 0 asserted).
+TEST(RestRegion, SkippingChangesNothingThroughRegularisations2D) {
+  expect_skipping_changes_nothing(
+      kSmallFlyer2D,
+      {"flyer.strength=kapton_dupont", "reaction.enabled=true", "flyer.velocity_km_s=3.5", "pellet.length_mm=0.4",
+       "pellet.width_mm=0.8", "time.end_us=0.04", "resolution.mode=ahead", "resolution.regularise_every=10"},
+      "rest_2d_ahead", 0.0);
+}
+
 }  // namespace

@@ -240,7 +240,10 @@ TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);
   const auto out = test::run_deck(test::kInertDeck, ahead, b);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
-  EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
+  const std::string log = test::read_file(b + "/log.txt");
+  EXPECT_NE(log.find("regularised at step 50"), std::string::npos);
+  // Each regularisation after the first is priced in plain steps (issue 12, item 12).
+  EXPECT_NE(log.find(" steps of ", log.find("regularised at step 50")), std::string::npos);
   expect_same_gauges(b, a, 0.005, 1.0, 0.1e-3);
   const std::string sa = test::read_file(a + "/summary.json"), sb = test::read_file(b + "/summary.json");
   EXPECT_LT(json_number(sb, "energy"), 1e-11);
@@ -257,7 +260,9 @@ TEST(Run, RegularisedImpactKeepsItsGaugesAndEnergy) {
   ASSERT_EQ(test::run_deck(test::kInertDeck, sets, a).exit_code, 0);
   const auto out = test::run_deck(test::kInertDeck, regularised, b);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
-  EXPECT_NE(test::read_file(b + "/log.txt").find("regularised at step 50"), std::string::npos);
+  const std::string log = test::read_file(b + "/log.txt");
+  EXPECT_NE(log.find("regularised at step 50"), std::string::npos);
+  EXPECT_NE(log.find(" steps of ", log.find("regularised at step 50")), std::string::npos);
   expect_same_gauges(b, a, 0.03, 0.0, 0.5e-3);
   EXPECT_LT(json_number(test::read_file(b + "/summary.json"), "energy"), 1e-11);
 }

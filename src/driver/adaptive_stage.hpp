@@ -28,6 +28,7 @@
 #include "particles/strength.hpp"
 #include "src/driver/burn_rate_watch.hpp"
 #include "src/driver/simulation.hpp"
+#include "src/driver/step_clock.hpp"
 #include "src/io/snapshot.hpp"
 
 namespace ignis {
@@ -56,6 +57,7 @@ struct AdaptiveRegularisation : Stage<D> {
   std::vector<std::uint8_t> band;
   std::vector<double> leaf_h;
   BurnRateWatch<D> burn_rate;
+  StepClock clock;
 
   AdaptiveRegularisation(Zoning z, long n, double c, const coupling::AdaptSettings& s,
                          coupling::PristineState ps, std::function<void(const std::string&)> l)
@@ -72,6 +74,7 @@ struct AdaptiveRegularisation : Stage<D> {
 
   void before_step(Simulation<D>& sim) override {
     burn_rate.sample(sim, log);
+    clock.tick(due(sim.steps()));
     if (!due(sim.steps())) return;
     burn_rate.regularising(sim.steps());
     regularise(sim, true);
@@ -117,16 +120,16 @@ struct AdaptiveRegularisation : Stage<D> {
     const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing, share);
     if (r.remapped > 0) {
       return_stress_to_yield(p, sim.params(), first_new);
-      if (evaluate) sim.reevaluate();
+      if (evaluate) sim.reevaluate_keeping(r.kept);
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
                     "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf, {} empty leaves filled; {:.3g} s "
-                    "({:.3g} s classifying, building the forest and, in mode grid, its h field)",
+                    "({:.3g} s classifying, building the forest and, in mode grid, its h field{})",
                     sim.steps(), sim.time(), r.leaves, std::count(band.begin(), band.end(), 1), lead * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
-                    r.transfer.dropped, r.stranded, r.filled, dt, t_forest));
+                    r.transfer.dropped, r.stranded, r.filled, dt, t_forest, clock.in_steps(dt)));
     if (zoning == Zoning::ahead && r.stranded > 0)
       log(fmt::format("warning: {} disturbed particles are coarser than their leaf: a wave reached coarse "
                       "material before it was refined (refine more often: a smaller "

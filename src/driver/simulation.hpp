@@ -143,6 +143,16 @@ class Simulation {
 
   // After a stage changed the particle set: its rates anew.
   void reevaluate() {
+    work_.rest.forget();
+    sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
+    settle_failures();
+  }
+  // The same after a stage kept some particles as they were (new particle i < kept.size()
+  // is old particle kept[i], the others are new): the kept ones still known at rest are
+  // skipped as before, so that a regularisation of a pellet mostly at rest costs one
+  // evaluation of what moves, not of everything.
+  void reevaluate_keeping(const std::vector<std::uint32_t>& kept) {
+    work_.rest.keep(kept, scene_.particles.n_real);
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     settle_failures();
   }
