@@ -1,6 +1,9 @@
 // The wall time of a plain step (one without a regularisation before it), so that each
 // regularisation's cost is logged in steps of the run as it stands then (issue 12 asks for
-// a regularisation under the cost of 5 steps). Wall time is no state: not in checkpoints.
+// a regularisation under the cost of 5 steps). The step is the interval between two ticks:
+// it includes what the observers did after it (a snapshot, a checkpoint) and a migration's
+// evaluation, so where those fall just before a regularisation the figure is low. Wall time
+// is no state: not in checkpoints.
 #pragma once
 #include <chrono>
 #include <string>
