@@ -6,8 +6,10 @@
 // solves (a collective call).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <string_view>
 #include <vector>
 
 #include "coupling/h_field.hpp"
@@ -77,7 +79,15 @@ class Silent : public benchmark::BenchmarkReporter {
 
 int main(int argc, char** argv) {
   const ignis::parallel::Comm world = ignis::parallel::launched_world();
-  benchmark::Initialize(&argc, argv);
+  // Only the first rank writes --benchmark_out's file: the others drop the flag.
+  std::vector<char*> args(argv, argv + argc);
+  if (!world.root())
+    args.erase(std::remove_if(args.begin() + 1, args.end(),
+                              [](const char* a) { return std::string_view(a).rfind("--benchmark_out", 0) == 0; }),
+               args.end());
+  int n = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  benchmark::Initialize(&n, args.data());
   if (world.root()) {
     benchmark::RunSpecifiedBenchmarks();
   } else {
