@@ -139,16 +139,16 @@ void validate(const HFieldProblem& p) {
 // J is summed as written, not as v H v / 2 + b v + c, whose terms are far larger than J near
 // a smooth solution and would bury its decrease in their round-off.
 struct QpContext {
-  const HFieldProblem* p;
-  const std::vector<double>* u_star;
-  double scale;  // 1 / mean V
-  Mat H;         // 2 scale (diag V + lambda L_A)
-  Vec b;         // 2 scale lambda L_A u*: the gradient at v = 0
+  const HFieldProblem* p = nullptr;
+  const std::vector<double>* u_star = nullptr;
+  double scale = 1.0;  // 1 / mean V
+  Mat H = nullptr;  // 2 scale (diag V + lambda L_A)
+  Vec b = nullptr;  // 2 scale lambda L_A u*: the gradient at v = 0
   Rows rows;
-  // Over several ranks: the faces this rank sums (those whose first leaf it owns), the
-  // values of v they need (its own rows, then the other ranks' neighbours of them) gathered
-  // into `near` by `scatter`, and each leaf's place in `near`.
-  const parallel::Comm* comm;
+  // The faces this rank sums (those whose first leaf it owns) and each leaf's place among
+  // the values of v they read: on one rank v itself; over several, `near`, which `scatter`
+  // fills with this rank's rows, then the other ranks' neighbours of them.
+  const parallel::Comm* comm = nullptr;
   std::vector<std::size_t> faces_here;
   std::vector<PetscInt> place;
   VecScatter scatter = nullptr;
@@ -274,7 +274,12 @@ HFieldResult solve_h_field_qp(const HFieldProblem& p, const HFieldOptions& optio
 
   const MPI_Comm pc = petsc_comm(comm);
   const Rows rows = rows_of(n, comm);
-  QpContext ctx{&p, &u_star, 1.0 / mean_volume, nullptr, nullptr, rows, &comm, {}, {}, nullptr, nullptr};
+  QpContext ctx;
+  ctx.p = &p;
+  ctx.u_star = &u_star;
+  ctx.scale = 1.0 / mean_volume;
+  ctx.rows = rows;
+  ctx.comm = &comm;
   const auto N = static_cast<PetscInt>(n);
 
   // H = 2 scale (diag V + lambda L_A), L_A the face graph's Laplacian weighted by A_f; each
