@@ -445,6 +445,18 @@ TEST(DistributedRun, RegularisedRunGivesTheSerialGaugesBurnAndConservation) {
   EXPECT_GT(ranks.fewest_on_a_rank, 0u);
 }
 
+// Mode zoned (section 6.1.1's c) over the ranks: one re-zoning before the first step, fine
+// in a zone twice the flyer's width across and coarse outside, each rank keeping its sites.
+TEST(DistributedRun, ZonedRunGivesTheSerialGaugesBurnAndConservation) {
+  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_zoned",
+                                      {"resolution.mode=zoned", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                                       "resolution.base_d_over_dx=4"});
+  const auto serial = run<2>(deck, {}, false);
+  const auto ranks = run<2>(deck, world(), true, true);
+  expect_same(serial, ranks);
+  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+}
+
 // Mode grid (section 6.1.1's d) over the ranks: every particle remapped every 20 steps (3
 // times) on leaves whose spacing the PETSc h field gives, solved over the same ranks.
 TEST(DistributedRun, GridRegularisedRunGivesTheSerialGaugesBurnAndConservation) {
