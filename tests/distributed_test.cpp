@@ -418,6 +418,17 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
   expect_same(serial, run<3>(deck, world(), true, true));
 }
 
+// A resolution mode's 2D flyer run over the ranks (each rank building its share of the
+// scene) against the same run on one process, with both ranks holding particles to the end
+// (a rank without any would leave the regularisations' rank boundaries untested).
+void expect_mode_over_ranks(const char* name, const std::vector<std::string>& sets) {
+  const auto deck = deck::Deck::parse(kFlyer2D, name, sets);
+  const auto serial = run<2>(deck, {}, false);
+  const auto ranks = run<2>(deck, world(), true, true);
+  expect_same(serial, ranks);
+  EXPECT_GT(ranks.fewest_on_a_rank, 0u) << "a rank without particles";
+}
+
 // Mode ahead over the ranks: every rank builds the same forest and re-zones its own share,
 // the sites near a rank boundary from its halo's old particles too. A regularisation every 10
 // steps (21 of them: 1 262 particles after the first, 3 350 at the end, the pellet refined
@@ -425,48 +436,33 @@ TEST(DistributedRun, ThreeDimensionalFlyerGivesTheSerialGauges) {
 // both ranks holding particles to the end: a share weighed twice or missed would change the
 // mass by a particle's (3e-4 of it) and the gauges by far more.
 TEST(DistributedRun, AdaptiveRunGivesTheSerialGaugesBurnAndConservation) {
-  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_ahead",
-                                      {"resolution.mode=ahead", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
-                                       "resolution.base_d_over_dx=4", "resolution.regularise_every=10"});
-  const auto serial = run<2>(deck, {}, false);
-  const auto ranks = run<2>(deck, world(), true, true);
-  expect_same(serial, ranks);
-  EXPECT_GT(ranks.fewest_on_a_rank, 0u) << "a rank without particles: the regularisations crossed no rank boundary";
+  expect_mode_over_ranks("distributed_ahead",
+                         {"resolution.mode=ahead", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                          "resolution.base_d_over_dx=4", "resolution.regularise_every=10"});
 }
 
 // Mode uniform (section 6.1.1's b) over the ranks: every rank places the same lattice and
 // keeps its own sites, shocked and burning material remapped every 20 steps (5 times).
 TEST(DistributedRun, RegularisedRunGivesTheSerialGaugesBurnAndConservation) {
-  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_uniform",
-                                      {"resolution.mode=uniform", "resolution.regularise_every=20"});
-  const auto serial = run<2>(deck, {}, false);
-  const auto ranks = run<2>(deck, world(), true, true);
-  expect_same(serial, ranks);
-  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+  expect_mode_over_ranks("distributed_uniform",
+                         {"resolution.mode=uniform", "resolution.regularise_every=20"});
 }
 
 // Mode zoned (section 6.1.1's c) over the ranks: one re-zoning before the first step, fine
 // in a zone twice the flyer's width across and coarse outside, each rank keeping its sites.
 TEST(DistributedRun, ZonedRunGivesTheSerialGaugesBurnAndConservation) {
-  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_zoned",
-                                      {"resolution.mode=zoned", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
-                                       "resolution.base_d_over_dx=4"});
-  const auto serial = run<2>(deck, {}, false);
-  const auto ranks = run<2>(deck, world(), true, true);
-  expect_same(serial, ranks);
-  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+  expect_mode_over_ranks("distributed_zoned",
+                         {"resolution.mode=zoned", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                          "resolution.base_d_over_dx=4"});
 }
 
-// Mode grid (section 6.1.1's d) over the ranks: every particle remapped every 20 steps (3
-// times) on leaves whose spacing the PETSc h field gives, solved over the same ranks.
+// Mode grid (section 6.1.1's d) over the ranks: every particle remapped every 20 steps (9
+// times after the start) on leaves whose spacing the PETSc h field gives, solved over the
+// same ranks.
 TEST(DistributedRun, GridRegularisedRunGivesTheSerialGaugesBurnAndConservation) {
-  const auto deck = deck::Deck::parse(kFlyer2D, "distributed_grid",
-                                      {"resolution.mode=grid", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
-                                       "resolution.base_d_over_dx=4", "resolution.regularise_every=20"});
-  const auto serial = run<2>(deck, {}, false);
-  const auto ranks = run<2>(deck, world(), true, true);
-  expect_same(serial, ranks);
-  EXPECT_GT(ranks.fewest_on_a_rank, 0u);
+  expect_mode_over_ranks("distributed_grid",
+                         {"resolution.mode=grid", "resolution.d_over_dx=8", "pellet.width_mm=1.2",
+                          "resolution.base_d_over_dx=4", "resolution.regularise_every=20"});
 }
 
 // A 40 x 30 lattice of leaves with volumes in [0.5, 1.5], a band of targets below h_min
