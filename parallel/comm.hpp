@@ -31,6 +31,7 @@ class Comm {
   long sum(long x) const { return reduce(x, MPI_SUM); }
   std::uint64_t sum(std::uint64_t x) const { return reduce(x, MPI_SUM); }
   bool any(bool x) const { return reduce(static_cast<int>(x), MPI_LOR) != 0; }
+  std::uint64_t bit_or(std::uint64_t x) const { return reduce(x, MPI_BOR); }
   // Element-wise over ranks, in place.
   void sum(std::vector<double>& v) const { reduce_in_place(v, MPI_SUM); }
   void max(std::vector<double>& v) const { reduce_in_place(v, MPI_MAX); }

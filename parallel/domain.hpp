@@ -72,6 +72,12 @@ struct Decomposition : sph::Halo<D> {
   // A halo of every particle within reach + skin of this rank's leaves, for a stage that
   // needs more than the pairs (a regularisation's sites near the boundary). Collective.
   virtual void fill_deep(sph::ParticleSet<D>& p) = 0;
+  // The real particles of a set apart from the run's (a moving domain's reserve entering)
+  // to the ranks that own their positions. Collective.
+  virtual void route(sph::ParticleSet<D>& q) = 0;
+  // After a stage gave the run's particles a field they lacked (the moving domain's held):
+  // migrations, halos and checkpoints carry it from now on. Collective.
+  virtual void agree_fields(const sph::ParticleSet<D>& p) = 0;
   // A checkpoint's particles: every rank's real particles in one file at `path`, in rank
   // order (Domain::read_particles reads it back on any number of ranks), and after them
   // each rank's `state`, the bytes that restore it exactly on as many ranks
@@ -152,6 +158,8 @@ class Domain final : public Decomposition<D> {
     return comm_.any(due);
   }
   void stepped() override { ++steps_since_; }
+  void route(Set& q) override { send_to_owners(q); }
+  void agree_fields(const Set& p) override { present_ = present_fields(p); }
   bool owns(const sph::Vec<D>& x) const override { return partition_->owner(point(x)) == comm_.rank(); }
 
   // Particles to their owners (ghosts dropped), after a repartition when the load has
@@ -608,17 +616,7 @@ class Domain final : public Decomposition<D> {
   // --- a particle's state as bytes: every field the run has, in the registry's order ---
   // The fields a run has are the same on every rank (a rank without particles has empty
   // arrays, which say nothing): agreed once, as a bit per field.
-  std::uint64_t present_fields(const Set& p) const {
-    std::uint64_t bits = 0;
-    int i = 0;
-    sph::for_each_field(p, [&](const auto& f, const auto& a) {
-      if (!f.optional || !a.empty()) bits |= 1ull << i;
-      ++i;
-    });
-    std::uint64_t all = bits;
-    if (comm_.distributed()) MPI_Allreduce(&bits, &all, 1, MPI_UINT64_T, MPI_BOR, comm_.get());
-    return all;
-  }
+  std::uint64_t present_fields(const Set& p) const { return comm_.bit_or(sph::field_bits(p)); }
   // What a particle carries: everything when it moves to another rank (or into a
   // checkpoint), all but its recorded state when it is a halo copy (only a particle's own
   // rank re-evaluates at it): 112 of its 290 bytes in 2D.

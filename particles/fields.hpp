@@ -112,4 +112,18 @@ void for_each_field(Set& p, F&& f) {
   std::apply([&](const auto&... fl) { (f(fl, p.*(fl.member)), ...); }, Plain::fields());
 }
 
+// A bit per field of the registry, in its order: set where the set has the field (every
+// required one; an optional one where its array is not empty). A set without particles
+// has empty arrays, which say nothing: over ranks, take the bitwise or.
+template <class Set>
+std::uint64_t field_bits(const Set& p) {
+  std::uint64_t bits = 0;
+  int i = 0;
+  for_each_field(p, [&](const auto& f, const auto& a) {
+    if (!f.optional || !a.empty()) bits |= 1ull << i;
+    ++i;
+  });
+  return bits;
+}
+
 }  // namespace ignis::sph

@@ -391,7 +391,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   if (w.halo) {  // the partners of the start are the start's halo, with the start's masses
     w.u_start.assign(w.v_half.begin(), w.v_half.begin() + static_cast<long>(n));
     refresh_halo(w.halo, w.u_start, n, true);
-    refresh_halo(w.halo, w.v_half, n);
+    refresh_halo(w.halo, w.v_half, p.n_real);  // with the held particles inserted, if any
   }
   add_work_rate(w.neighbours_start, w.g_start, w.halo ? w.m_start : p.m, w.halo ? w.u_start : w.v_half,
                 n, w.origin_start, w.image_start, w.heating);

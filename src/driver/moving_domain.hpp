@@ -29,6 +29,12 @@
 // particles' rates would have given them and the integrator withheld (StepWorkspace::
 // held_back: the inflow buffer's momentum and kinetic energy, every buffer's heating).
 // Inside = initial + added - removed - held back, to round-off.
+//
+// Over several ranks each rank keeps the reserve it owned at the start and its share of the
+// buffers; what enters goes to the ranks that own its place (Simulation::route), the ledger's
+// budgets are summed over the ranks as they change, and the buffer's velocities are set in
+// rounds: a particle takes its velocity once every buffer particle ahead of it within its
+// kernel has its own, the halo's refreshed between rounds (the serial sweep's result).
 #pragma once
 #include <fmt/format.h>
 
@@ -66,6 +72,30 @@ struct Budget {
   template <class A>
   void archive(A& a) { a & mass & momentum & energy & reacted & material_mass; }
 };
+
+// A budget of each rank's particles summed over the ranks (itself on one process).
+inline Budget over_ranks(Budget b, const parallel::Comm& comm) {
+  if (!comm.distributed()) return b;
+  std::vector<double> v = {b.mass, b.momentum, b.energy, b.reacted};
+  v.insert(v.end(), b.material_mass.begin(), b.material_mass.end());
+  comm.sum(v);
+  b.mass = v[0], b.momentum = v[1], b.energy = v[2], b.reacted = v[3];
+  std::copy(v.begin() + 4, v.end(), b.material_mass.begin());
+  return b;
+}
+
+// The held-back totals of the step workspaces of every rank.
+template <int D>
+sph::HeldBack<D> held_back_over_ranks(const Simulation<D>& sim) {
+  sph::HeldBack<D> b = sim.work().held_back;
+  if (!sim.comm().distributed()) return b;
+  std::vector<double> v(b.momentum.data(), b.momentum.data() + D);
+  v.push_back(b.energy);
+  sim.comm().sum(v);
+  for (int k = 0; k < D; ++k) b.momentum[k] = v[k];
+  b.energy = v[D];
+  return b;
+}
 
 // The budget of p's real particles for which `which(a)` holds.
 template <int D, class Which>
@@ -163,9 +193,11 @@ struct MovingDomain : Stage<D> {
   }
 
   bool inflow() const { return cfg.inflow != Inflow::off; }
+  sph::ParticleSet<D>* kept_apart() override { return &reserve; }
 
   void at_start(Simulation<D>& sim) override {
     auto& p = sim.particles();
+    const auto& comm = sim.comm();
     p.drop_ghosts();
     p.held.assign(p.n_real, free);
     // The pellet's coarsest particles (after any zoning) set the buffer and the lead.
@@ -178,6 +210,7 @@ struct MovingDomain : Stage<D> {
       h_fine = std::min(h_fine, p.h[a]);
       spacing_fine = std::min(spacing_fine, s);
     }
+    h = comm.max(h), spacing = comm.max(spacing), h_fine = comm.min(h_fine), spacing_fine = comm.min(spacing_fine);
     buffer = 2.0 * h + spacing;
     lead = cfg.lead > 0 ? cfg.lead : 6.0 * h;
     if (inflow() && lead < buffer)
@@ -207,11 +240,11 @@ struct MovingDomain : Stage<D> {
     }
     move_outflow();
     hold_outflow(p);
-    inside_at_start = budget_of(p, geo.materials, [](std::size_t) { return true; });
+    inside_at_start = over_ranks(budget_of(p, geo.materials, [](std::size_t) { return true; }), comm);
     added.material_mass.assign(geo.materials, 0.0);
     removed.material_mass.assign(geo.materials, 0.0);
     log(fmt::format("open domain: {} particles inside, {} in the reserve; inflow {} (lead {:.4g} um, buffer {:.4g} um), "
-                    "outflow {}", p.n_real, reserve.n_real, inflow_text(), lead * 1e3, buffer * 1e3, outflow_text()));
+                    "outflow {}", comm.sum(std::uint64_t{p.n_real}), comm.sum(std::uint64_t{reserve.n_real}), inflow_text(), lead * 1e3, buffer * 1e3, outflow_text()));
     sample(sim);
     ready = true;
   }
@@ -221,8 +254,10 @@ struct MovingDomain : Stage<D> {
     const auto& r = sim.work().rates;
     // The front never passes the pellet's faces: material compressed beyond them (products
     // breaking out of the far face) is no longer the shock in the pellet.
-    for (int k = 0; k < D; ++k)
-      front[k] = std::min(geo.face[k], std::max(front[k], foremost_compression<D>(p, r, geo.pellet, k, cfg.front_threshold)));
+    std::vector<double> foremost(D);
+    for (int k = 0; k < D; ++k) foremost[k] = foremost_compression<D>(p, r, geo.pellet, k, cfg.front_threshold);
+    sim.comm().max(foremost);
+    for (int k = 0; k < D; ++k) front[k] = std::min(geo.face[k], std::max(front[k], foremost[k]));
     if (inflow()) {
       for (int k : geo.axes) {
         if (boundary[k] == inf) continue;
@@ -239,21 +274,22 @@ struct MovingDomain : Stage<D> {
     bool changed = false;
     // A chunk of the reserve enters inside the next step (insert_held), in its evaluation;
     // what a boundary stopping at a face lets in enters now, re-evaluated.
-    if (inflow() && stopped_unreleased) changed |= release(p, false);
+    if (inflow() && stopped_unreleased) changed |= release(sim, p, false);
     else if (inflow() && release_due()) release_pending = true;
-    if (outflow - buffer - chunk > cut) changed |= remove_behind(p);
+    if (outflow - buffer - chunk > cut) changed |= remove_behind(sim, p);
     if (changed) sim.reevaluate();
     if (sim.time() >= next_sample) sample(sim);
   }
 
-  bool insert_held(Simulation<D>&, sph::ParticleSet<D>& p) override {
+  bool insert_held(Simulation<D>& sim, sph::ParticleSet<D>& p) override {
     if (!release_pending) return false;
     release_pending = false;
-    return release(p, true);
+    return release(sim, p, true);
   }
 
+  // The reserve is not here: a checkpoint keeps it as the particles kept apart.
   void archive(io::Archive& a) override {
-    a & reserve & lead & buffer & chunk & spacing;
+    a & lead & buffer & chunk & spacing;
     for (auto* arr : {&boundary, &released, &front})
       for (auto& x : *arr) a & x;
     a & outflow & cut & inside_at_start & added & removed & supplied & samples & next_sample & releases & cuts & stopped_unreleased & ready & release_pending;
@@ -278,10 +314,11 @@ struct MovingDomain : Stage<D> {
   // The ledger of summary.json: what entered, left, crossed through the buffers and is
   // inside, and how well inside = at start + added - removed - held back closes (relative to
   // the mass, the flight-axis momentum and the kinetic energy brought in).
+  // Collective.
   io::Json ledger(const Simulation<D>& sim, double momentum_scale, double energy_scale) const {
     const auto& p = sim.particles();
-    const Budget inside = budget_of(p, geo.materials, [](std::size_t) { return true; });
-    const auto& back = sim.work().held_back;
+    const Budget inside = over_ranks(budget_of(p, geo.materials, [](std::size_t) { return true; }), sim.comm());
+    const sph::HeldBack<D> back = held_back_over_ranks(sim);
     auto budget_json = [](const Budget& b) {
       io::Json j(io::Json::Object{});
       j.set("mass", b.mass);
@@ -310,20 +347,20 @@ struct MovingDomain : Stage<D> {
     c.set("momentum", momentum_scale > 0 ? cl.momentum / momentum_scale : 0.0);
     c.set("energy", energy_scale > 0 ? cl.energy / energy_scale : 0.0);
     l.set("closure", std::move(c));
-    l.set("reserve_particles", static_cast<double>(reserve.n_real));
+    l.set("reserve_particles", static_cast<double>(sim.comm().sum(std::uint64_t{reserve.n_real})));
     l.set("releases", static_cast<double>(releases));
     l.set("cuts", static_cast<double>(cuts));
     return l;
   }
 
   // Inside less (at start + added - removed - held back + what the outflow buffer's
-  // velocities were given): zero to round-off.
+  // velocities were given): zero to round-off. Collective.
   struct Closure {
     double mass = 0, momentum = 0, energy = 0;
   };
   Closure closure(const Simulation<D>& sim) const {
-    const Budget inside = budget_of(sim.particles(), geo.materials, [](std::size_t) { return true; });
-    const auto& back = sim.work().held_back;
+    const Budget inside = over_ranks(budget_of(sim.particles(), geo.materials, [](std::size_t) { return true; }), sim.comm());
+    const sph::HeldBack<D> back = held_back_over_ranks(sim);
     return {inside.mass - (inside_at_start.mass + added.mass - removed.mass),
             inside.momentum - (inside_at_start.momentum + added.momentum - removed.momentum - back.momentum[0] + supplied.momentum),
             inside.energy - (inside_at_start.energy + added.energy - removed.energy - back.energy + supplied.energy)};
@@ -357,18 +394,23 @@ struct MovingDomain : Stage<D> {
   // stops, naming the keys that keep the boundary ahead. The SPH precursor at the boundary
   // is ~1e-7 at the default lead; a pellet at rest in tension (e = 0) releasing at its real
   // faces compresses less than 1e-2.
+  // Collective: every rank stops, with the message of the first that saw it.
   void stop_if_overrun(const Simulation<D>& sim) const {
     const auto& p = sim.particles();
     const auto& r = sim.work().rates;
-    for (std::size_t a = 0; a < p.n_real && a < r.dlnrho.size(); ++a) {
+    std::string why;
+    for (std::size_t a = 0; a < p.n_real && a < r.dlnrho.size() && why.empty(); ++a) {
       if (p.held[a] != inflow_buffer || !(p.h[a] * r.dlnrho[a] > 1e-2 * p.c[a])) continue;
-      throw std::runtime_error(fmt::format(
+      why = fmt::format(
           "the shock reached the held inflow buffer at t = {:.6g} us (x = {}; the front found at {:.4g} mm, the "
           "boundary at {:.4g} mm): the buffer would reflect it. Keep the boundary ahead: {}",
           sim.time(), vector_text<D>(p.x[a]), front[0], boundary[0],
           cfg.inflow == Inflow::prescribed ? "a larger domain.inflow_speed_km_s or domain.lead_um, or domain.inflow = \"tracked\""
-                                           : "a lower domain.front_threshold or a larger domain.lead_um"));
+                                           : "a lower domain.front_threshold or a larger domain.lead_um");
     }
+    const auto& comm = sim.comm();
+    if (!comm.any(!why.empty())) return;
+    throw std::runtime_error(comm.broadcast(why, comm.min_location(why.empty() ? 1.0 : 0.0).second));
   }
 
   bool beyond_released(const sph::Vec<D>& x) const {
@@ -404,39 +446,75 @@ struct MovingDomain : Stage<D> {
 
   // Each outflow buffer particle takes the kernel-weighted mean velocity of its neighbours
   // ahead of it (the last evaluation's lists), nearest the domain first: the buffer moves
-  // with the flow it holds back. What that changes is booked in `supplied`.
+  // with the flow it holds back. What that changes is booked in `supplied`. Over several
+  // ranks a particle waits for the buffer particles ahead of it in the halo: rounds, with
+  // the halo's velocities refreshed between them, until every rank's buffer is set (as many
+  // as the buffer's layers where a rank boundary runs along the flight axis). Collective.
   void follow_flow(Simulation<D>& sim) {
     if (cfg.outflow == Outflow::off) return;
     auto& p = sim.particles();
+    const auto& comm = sim.comm();
     const sph::NeighbourList& nl = sim.work().neighbours;
-    std::vector<std::uint32_t> order;
+    std::vector<std::uint32_t> pending;
     for (std::uint32_t a = 0; a < p.n_real && a < nl.particles(); ++a)
-      if (p.held[a] == outflow_buffer) order.push_back(a);
-    if (order.empty()) return;
-    std::sort(order.begin(), order.end(), [&p](std::uint32_t a, std::uint32_t b) { return p.x[a][0] > p.x[b][0]; });
+      if (p.held[a] == outflow_buffer) pending.push_back(a);
+    if (!comm.any(!pending.empty())) return;
+    std::sort(pending.begin(), pending.end(), [&p](std::uint32_t a, std::uint32_t b) { return p.x[a][0] > p.x[b][0]; });
+    // The halo as its ranks hold it now: their labels and their velocities after the step.
+    sim.refresh_halo(p.held);
+    sim.refresh_halo(p.v);
+    const std::size_t sources = p.n_sources();  // real and halo particles, not images
+    std::vector<std::uint8_t> set(sources, 1);  // 1: its velocity is final
+    for (std::size_t b = p.n_real; b < sources; ++b) set[b] = p.held[b] != outflow_buffer;
+    for (std::uint32_t a : pending) set[a] = 0;
+    auto ahead = [&](std::uint32_t a, auto&& f) {
+      for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+        const std::uint32_t b = nl.index[k];
+        if (b < sources && p.x[b][0] > p.x[a][0]) f(b);  // images and what is behind left out
+      }
+    };
     // This step's changes are summed apart and added once: a run adds ~1e7 of them, and
     // added one by one to the run's total their rounding grew the ledger's closure to 1e-9.
     double momentum = 0, energy = 0;
-    for (std::uint32_t a : order) {
-      sph::Vec<D> sum = sph::Vec<D>::Zero();
-      double w_sum = 0;
-      for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
-        const std::uint32_t b = nl.index[k];
-        if (b >= p.n_real || p.x[b][0] <= p.x[a][0]) continue;  // ghosts and what is behind
-        const double w = sph::Wendland<D>::value((p.x[a] - p.x[b]).norm(), p.h[a]);
-        sum += w * p.v[b];
-        w_sum += w;
+    for (;;) {
+      std::vector<std::uint32_t> waiting;
+      for (std::uint32_t a : pending) {
+        bool ready = true;
+        ahead(a, [&](std::uint32_t b) { ready = ready && set[b]; });
+        if (!ready) {
+          waiting.push_back(a);
+          continue;
+        }
+        set[a] = 1;
+        sph::Vec<D> sum = sph::Vec<D>::Zero();
+        double w_sum = 0;
+        ahead(a, [&](std::uint32_t b) {
+          const double w = sph::Wendland<D>::value((p.x[a] - p.x[b]).norm(), p.h[a]);
+          sum += w * p.v[b];
+          w_sum += w;
+        });
+        if (w_sum == 0.0) continue;
+        const sph::Vec<D> v = sum / w_sum;
+        if (v == p.v[a]) continue;
+        sim.touched(a);
+        momentum += p.m[a] * (v[0] - p.v[a][0]);
+        energy += 0.5 * p.m[a] * (v.squaredNorm() - p.v[a].squaredNorm());
+        p.v[a] = v;
       }
-      if (w_sum == 0.0) continue;
-      const sph::Vec<D> v = sum / w_sum;
-      if (v == p.v[a]) continue;
-      sim.touched(a);
-      momentum += p.m[a] * (v[0] - p.v[a][0]);
-      energy += 0.5 * p.m[a] * (v.squaredNorm() - p.v[a].squaredNorm());
-      p.v[a] = v;
+      // Over the ranks: how many wait, and how many this round set.
+      std::vector<double> counts = {static_cast<double>(waiting.size()), static_cast<double>(pending.size() - waiting.size())};
+      comm.sum(counts);
+      pending.swap(waiting);
+      sim.refresh_halo(p.v);
+      sim.refresh_halo(set);
+      if (counts[0] == 0) break;
+      // The foremost particle still waiting has nothing ahead of it waiting: never reached.
+      if (counts[1] == 0) throw std::logic_error("the outflow buffer's velocities: a round set none");
     }
-    supplied.momentum += momentum;
-    supplied.energy += energy;
+    std::vector<double> change = {momentum, energy};
+    comm.sum(change);
+    supplied.momentum += change[0];
+    supplied.energy += change[1];
     sph::refresh_ghosts(p);
   }
 
@@ -449,7 +527,8 @@ struct MovingDomain : Stage<D> {
 
   // The reserve inside the new released box enters: held where beyond a boundary, or all
   // held (`inside_step`: in the step's evaluation, the next step's labels free those inside).
-  bool release(sph::ParticleSet<D>& p, bool inside_step) {
+  // Whether any rank's entered. Collective.
+  bool release(Simulation<D>& sim, sph::ParticleSet<D>& p, bool inside_step) {
     stopped_unreleased = false;
     for (int k : geo.axes) released[k] = boundary[k] < inf ? boundary[k] + buffer + chunk : inf;
     std::vector<std::uint32_t> enter, stay;
@@ -457,10 +536,11 @@ struct MovingDomain : Stage<D> {
     const double behind = outflow - buffer;
     for (std::uint32_t a = 0; a < reserve.n_real; ++a)
       (beyond_released(reserve.x[a]) || reserve.x[a][0] < behind ? stay : enter).push_back(a);
-    if (enter.empty()) return false;
-    const sph::ParticleSet<D> in = sph::subset(reserve, enter);
-    added += budget_of(in, geo.materials, [](std::size_t) { return true; });
+    if (!sim.comm().any(!enter.empty())) return false;
+    sph::ParticleSet<D> in = sph::subset(reserve, enter);
+    added += over_ranks(budget_of(in, geo.materials, [](std::size_t) { return true; }), sim.comm());
     reserve = sph::subset(reserve, stay);
+    sim.route(in);  // to the ranks that own where it enters
     p.drop_ghosts();
     const std::size_t from = p.n_real;
     sph::append(p, in);
@@ -470,22 +550,26 @@ struct MovingDomain : Stage<D> {
     return true;
   }
 
-  // The outflow buffer deeper than `buffer` behind the boundary leaves.
-  bool remove_behind(sph::ParticleSet<D>& p) {
+  // The outflow buffer deeper than `buffer` behind the boundary leaves. Whether any rank's
+  // left. Collective.
+  bool remove_behind(Simulation<D>& sim, sph::ParticleSet<D>& p) {
     cut = outflow - buffer;
+    auto leaves = [&](std::size_t a) { return p.held[a] == outflow_buffer && p.x[a][0] < cut; };
     std::vector<std::uint32_t> keep;
     keep.reserve(p.n_real);
     for (std::uint32_t a = 0; a < p.n_real; ++a)
-      if (!(p.held[a] == outflow_buffer && p.x[a][0] < cut)) keep.push_back(a);
-    if (keep.size() == p.n_real) return false;
-    removed += budget_of(p, geo.materials, [&](std::size_t a) { return p.held[a] == outflow_buffer && p.x[a][0] < cut; });
-    p.drop_ghosts();
-    p = sph::subset(p, keep);
+      if (!leaves(a)) keep.push_back(a);
+    if (!sim.comm().any(keep.size() < p.n_real)) return false;
+    removed += over_ranks(budget_of(p, geo.materials, leaves), sim.comm());
+    if (keep.size() < p.n_real) {
+      p.drop_ghosts();
+      p = sph::subset(p, keep);
+    }
     ++cuts;
     return true;
   }
 
-  void sample(const Simulation<D>& sim) {
+  void sample(const Simulation<D>& sim) {  // collective
     DomainSample s;
     s.t = sim.time();
     for (int k = 0; k < D; ++k) {
@@ -493,7 +577,7 @@ struct MovingDomain : Stage<D> {
       s.inflow[k] = boundary[k] < inf ? boundary[k] : geo.face[k];
     }
     s.outflow = outflow;
-    s.particles = static_cast<double>(sim.particles().n_real);
+    s.particles = static_cast<double>(sim.comm().sum(std::uint64_t{sim.particles().n_real}));
     const Closure c = closure(sim);
     s.closure_momentum = c.momentum;
     s.closure_energy = c.energy;

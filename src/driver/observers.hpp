@@ -164,7 +164,7 @@ struct SnapshotObserver : Observer<D> {
     next += interval;
   }
   void write(const Simulation<D>& s) {
-    series.write(io::snapshot_of(s.particles(), s.time()));
+    series.write(io::snapshot_of(s.particles(), s.time(), s.comm().bit_or(sph::field_bits(s.particles()))));
     if (grid)
       if (auto g = grid_of(s.time())) grid->write(*g);
     last_written = s.time();

@@ -93,7 +93,6 @@ void check_distributable(const RunConfig& cfg) {
   auto refuse = [](const std::string& what) {
     throw deck::DeckError("a distributed run (more than one rank) " + what + ": run it on one rank");
   };
-  if (cfg.domain.active()) refuse("has no moving domain yet (domain.inflow and domain.outflow must be \"off\")");
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
            "study's cases with ignis sweep --jobs or --launcher)");
@@ -248,19 +247,21 @@ struct CheckpointObserver : Observer<D> {
   void save() {
     const auto& comm = state.sim.comm();
     const std::string dir = std::filesystem::path(path).parent_path().string();
-    const std::string before = state.sim.checkpoint_particles();
+    const std::vector<std::string> before = state.sim.checkpoint_particles();
     state.sim.write_checkpoint_particles(dir);
     on_first_rank(comm, [&] {
       write_checkpoint(path, D, deck_echo, [this](io::Archive& a) { state.archive(a); });
-      // The checkpoint names its particles' file now: the one before goes.
-      if (!before.empty() && before != state.sim.checkpoint_particles()) std::remove((dir + "/" + before).c_str());
+      // The checkpoint names its particles' files now: those before go.
+      const std::vector<std::string> now = state.sim.checkpoint_particles();
+      for (const auto& file : before)
+        if (std::find(now.begin(), now.end(), file) == now.end()) std::remove((dir + "/" + file).c_str());
     });
     last_s = state.wall();
   }
   // A finished run keeps no checkpoint.
   void discard(const io::RunDirectory& dir) const {
     dir.remove(kCheckpointFile);
-    if (!state.sim.checkpoint_particles().empty()) dir.remove(state.sim.checkpoint_particles());
+    for (const auto& file : state.sim.checkpoint_particles()) dir.remove(file);
   }
 };
 
@@ -384,11 +385,13 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   } catch (const std::runtime_error& e) {
     fail(fmt::format("{} (step {})", e.what(), sim.steps()));
   }
-  if (outcome.exit_code == 0 && stop_signal() != 0 && sim.time() < cfg.t_end * (1 - 1e-12)) {
+  // The signal one rank got is every rank's (a launcher may deliver it to some only).
+  const int signal = static_cast<int>(comm.max(static_cast<long>(stop_signal())));
+  if (outcome.exit_code == 0 && signal != 0 && sim.time() < cfg.t_end * (1 - 1e-12)) {
     fail("interrupted");
     dir.log_quietly(fmt::format("interrupted by {} at step {}, t = {:.6g} us: the last snapshot, a "
                                 "checkpoint (ignis run DECK --restart {}) and summary.json follow",
-                                signal_name(stop_signal()), sim.steps(), sim.time(), out_dir));
+                                signal_name(signal), sim.steps(), sim.time(), out_dir));
     try {
       checkpoint.save();  // before the last snapshot, which is not on the series' schedule
     } catch (const std::exception& e) {
@@ -416,9 +419,12 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   f.particle_steps = sim.particle_steps();
   f.dimension = D;
   f.threads = cfg.threads;
-  f.neighbours_mean = !comm.distributed() ? sim.work().neighbours.mean()
-                      : comm.sum(sim.work().neighbours.mean() * static_cast<double>(p.n_real)) /
-                            std::max(1.0, static_cast<double>(f.particles));
+  {  // over the particles that have a list, as on one rank
+    const auto& nl = sim.work().neighbours;
+    std::vector<double> listed = {static_cast<double>(nl.entries()), static_cast<double>(nl.particles() - nl.skipped)};
+    comm.sum(listed);
+    f.neighbours_mean = !comm.distributed() ? nl.mean() : listed[1] > 0 ? listed[0] / listed[1] : 0.0;
+  }
   f.rest_skipped = comm.sum(sim.work().rest.skipped_total) / std::max(1.0, comm.sum(sim.work().rest.evaluated));
   if (comm.distributed()) f.parallel = parallel_figures(sim);
   f.drift_mass = relative(end.mass, start.mass, start.mass);

@@ -75,6 +75,10 @@ struct Stage {
   virtual bool insert_held(Simulation<D>&, sph::ParticleSet<D>&) { return false; }
   // What the stage carries from one step to the next, for checkpoints.
   virtual void archive(io::Archive&) {}
+  // Particles the stage keeps apart from the run's (the moving domain's reserve), each
+  // rank its own, or null. A checkpoint holds them beside the run's particles, and a
+  // restart on another number of ranks gives each rank a share of them.
+  virtual sph::ParticleSet<D>* kept_apart() { return nullptr; }
 };
 
 template <int D>
@@ -116,6 +120,7 @@ class Simulation {
   // state. Throws UnphysicalState as a step does.
   void start() {
     for (auto& s : stages_) s->at_start(*this);
+    if (domain_) domain_->agree_fields(scene_.particles);  // a stage's new field (held) travels too
     particles_initial_ = particles_max_ = n_total_ = count_all();  // as the stages left them
     sph::sort_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive());
     settle_failures();
@@ -140,6 +145,17 @@ class Simulation {
     domain_->fill_deep(scene_.particles);
   }
   bool owns(const sph::Vec<D>& x) const { return !domain_ || domain_->owns(x); }
+  // A stage's particles apart from the run's to the ranks that own their positions, before
+  // they join the run. Collective; one process keeps them.
+  void route(sph::ParticleSet<D>& q) {
+    if (domain_) domain_->route(q);
+  }
+  // The halo copies' values of a per-particle field that the real particles changed since
+  // the last evaluation. Collective; one process has no halo.
+  template <class T>
+  void refresh_halo(std::vector<T>& a) {
+    sph::refresh_halo(work_.halo, a, scene_.particles.n_real);
+  }
 
   // After a stage changed the particle set: its rates anew.
   void reevaluate() {
@@ -231,7 +247,7 @@ class Simulation {
     sph::ParticleSet<D> loaded;
     sph::StepWorkspace<D> workspace;
     std::uint64_t tag = steps_;
-    if (apart) a & particles_file_ & tag;
+    if (apart) a & particles_file_ & tag & apart_files_ & held_back_total_;
     else if (!a.is_loading()) a & scene_.particles & work_;
     else a & loaded & workspace;
     a & t_ & dt_ & dt_first_ & particle_time_ & particle_steps_ & particles_initial_ & particles_max_ & steps_;
@@ -240,7 +256,10 @@ class Simulation {
     if (burning != reaction_.has_value())
       throw std::runtime_error("checkpoint: the reaction differs from the deck's");
     if (reaction_) a & *reaction_;
-    for (auto& s : stages_) s->archive(a);
+    for (auto& s : stages_) {
+      s->archive(a);
+      if (auto* q = s->kept_apart(); q && !apart) a & *q;
+    }
     if (!a.is_loading()) return;
     started_ = true;
     const bool split = comm_.distributed() || par_.decompose_one_rank;
@@ -250,6 +269,7 @@ class Simulation {
       n_total_ = scene_.particles.n_real;
       return;
     }
+    if (!apart) held_back_total_ = workspace.held_back;
     if (apart) {
       if constexpr (D > 1) {
         const std::string file = checkpoint_dir_ + "/" + particles_file_;
@@ -260,24 +280,31 @@ class Simulation {
           auto d = std::make_unique<parallel::Domain<D>>(comm_, r, par_.imbalance, weights(), periodic_axes());
           work_.halo = d.get();
           domain_ = std::move(d);
+          load_kept_apart(tag, true);
           n_total_ = count_all();
           return;
         }
         loaded = parallel::Domain<D>::read_particles(comm_, file, scene_.particles, tag);
+        load_kept_apart(tag, false);
       }
     }
     scene_.whole = !apart || !comm_.distributed();  // a share each, or every particle
     scene_.particles = std::move(loaded);
     domain_.reset();
     work_ = sph::StepWorkspace<D>{};
+    if (comm_.root()) work_.held_back = held_back_total_;  // the ledger's, summed over the ranks
     if (split) distribute();
+    if (!apart && domain_)  // a serial checkpoint's: every rank loaded them all
+      for (auto& s : stages_)
+        if (auto* q = s->kept_apart()) keep_owned(*q);
     n_total_ = count_all();
     sph::reorder_and_evaluate(scene_.particles, work_, prm_, scene_.boundaries, derive(),
                               [](sph::ParticleSet<D>&) {});
     settle_failures();
   }
   // Before a distributed run's checkpoint: every rank's particles into one file in `dir`,
-  // named for this step (the checkpoint then names it). Collective.
+  // named for this step (the checkpoint then names it), and each stage's particles kept
+  // apart into one of their own. Collective.
   void write_checkpoint_particles(const std::string& dir) {
     if (!domain_) return;
     particles_file_ = fmt::format("checkpoint-{}.particles", steps_);
@@ -286,11 +313,29 @@ class Simulation {
     domain_->archive(state);
     domain_->write_particles(dir + "/" + particles_file_, scene_.particles, static_cast<std::uint64_t>(steps_),
                              state.bytes());
+    apart_files_.clear();
+    for (std::size_t k = 0; k < stages_.size(); ++k) {
+      auto* q = stages_[k]->kept_apart();
+      if (!q) continue;
+      apart_files_.push_back(fmt::format("checkpoint-{}.stage-{}.particles", steps_, k));
+      io::Archive mine = io::Archive::saving();
+      mine & *q;
+      domain_->write_particles(dir + "/" + apart_files_.back(), *q, static_cast<std::uint64_t>(steps_), mine.bytes());
+    }
+    std::vector<double> back(work_.held_back.momentum.data(), work_.held_back.momentum.data() + D);
+    back.push_back(work_.held_back.energy);
+    comm_.sum(back);
+    for (int k = 0; k < D; ++k) held_back_total_.momentum[k] = back[k];
+    held_back_total_.energy = back[D];
   }
   // Where a checkpoint to be loaded keeps its particles (a distributed run's).
   void set_checkpoint_directory(std::string dir) { checkpoint_dir_ = std::move(dir); }
-  // The file of the last checkpoint's particles ("": none, or a serial run's).
-  const std::string& checkpoint_particles() const { return particles_file_; }
+  // The files of the last checkpoint's particles (none: a serial run's).
+  std::vector<std::string> checkpoint_particles() const {
+    std::vector<std::string> files = apart_files_;
+    if (!particles_file_.empty()) files.insert(files.begin(), particles_file_);
+    return files;
+  }
 
   // Every observer finishes, also when one fails (a full disk): the first failure is
   // rethrown after the others had their turn.
@@ -331,6 +376,33 @@ class Simulation {
   }
 
  private:
+  // A distributed checkpoint's particles kept apart by the stages, from their files: each
+  // rank's own (`exact`: on as many ranks as wrote them) or a share. Collective.
+  void load_kept_apart(std::uint64_t tag, bool exact) {
+    if constexpr (D > 1) {
+      std::size_t k = 0;
+      for (auto& s : stages_) {
+        auto* q = s->kept_apart();
+        if (!q) continue;
+        if (k >= apart_files_.size()) throw std::runtime_error("checkpoint: the stages differ from the deck's");
+        const std::string file = checkpoint_dir_ + "/" + apart_files_[k++];
+        if (exact) {
+          auto state = parallel::Domain<D>::read_rank_state(comm_, file, tag);
+          if (!state) throw io::OutputError("--restart: " + file + " was written on another number of ranks");
+          io::Archive r = io::Archive::loading(std::move(*state));
+          r & *q;
+        } else {
+          *q = parallel::Domain<D>::read_particles(comm_, file, scene_.particles, tag);
+        }
+      }
+    }
+  }
+  void keep_owned(sph::ParticleSet<D>& q) const {
+    std::vector<std::uint32_t> mine;
+    for (std::uint32_t a = 0; a < q.n_real; ++a)
+      if (owns(q.x[a])) mine.push_back(a);
+    q = sph::subset(q, mine);
+  }
   std::size_t count_all() const {  // collective
     const auto n = static_cast<std::uint64_t>(scene_.particles.n_real);
     return static_cast<std::size_t>(comm_.sum(n));
@@ -455,6 +527,8 @@ class Simulation {
   std::unique_ptr<parallel::Decomposition<D>> domain_;
   std::exception_ptr failure_;
   std::string particles_file_, checkpoint_dir_ = ".";  // a distributed checkpoint's particles
+  std::vector<std::string> apart_files_;  // and its stages' particles kept apart
+  sph::HeldBack<D> held_back_total_;      // the workspace's, over the ranks, at that checkpoint
   sph::StepWorkspace<D> work_;
   std::optional<Reaction> reaction_;
   std::vector<std::unique_ptr<Stage<D>>> stages_;

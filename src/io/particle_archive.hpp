@@ -40,11 +40,15 @@ void archive(io::Archive& a, RestRegion<D>& r) {
 }
 
 template <int D>
+void archive(io::Archive& a, HeldBack<D>& b) {
+  for (auto& x : b.momentum) a & x;
+  a & b.energy;
+}
+
+template <int D>
 void archive(io::Archive& a, StepWorkspace<D>& w) {
   a & w.rates & w.neighbours & w.rest & w.dalpha & w.dlambda & w.search.order;
-  a & w.sort_interval & w.steps_since_sort & w.since_last_evaluation;
-  for (auto& x : w.held_back.momentum) a & x;
-  a & w.held_back.energy;
+  a & w.sort_interval & w.steps_since_sort & w.since_last_evaluation & w.held_back;
 }
 
 }  // namespace ignis::sph
