@@ -100,5 +100,13 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml)
   add_test(NAME restart_over_ranks
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
+  # Section 6.2's moving domain over the ranks: the reserve, both buffers and the ledger.
+  add_test(NAME open_domain_over_ranks
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
+                   ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml time.end_us=0.2 output.snapshot_interval_us=0.05)
+  add_test(NAME open_domain_restart_over_ranks
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml 2)
+  set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks open_domain_over_ranks
+                       open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()

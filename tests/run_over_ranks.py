@@ -7,7 +7,10 @@ the totals), and every snapshot's datasets particle by particle (by id) to 1e-9 
 field's scale. The distributed run sums in other orders (round-off, 1e-15 measured); a halo
 short of one particle moves the gauges by 1e-3.
 
-  run_over_ranks.py IGNIS DECK
+With a moving domain (tests/decks/open_domain_2d.toml) the ledger of summary.json, and
+domain.csv to 1e-9 of each column's scale, agree too.
+
+  run_over_ranks.py IGNIS DECK [KEY=VALUE ...]   (the settings after the test's own)
 """
 import json
 import os
@@ -22,7 +25,7 @@ ignis, deck = sys.argv[1], sys.argv[2]
 MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", "2"]
 # The burn's smoothing on: it reads the other ranks' burnt F through the halo.
 SETS = ["output.snapshots=true", "output.snapshot_interval_us=0.02", "time.end_us=0.08",
-        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false", "reaction.smoothing=true"]
+        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false", "reaction.smoothing=true"] + sys.argv[3:]
 
 out = tempfile.mkdtemp(prefix="ignis_run_ranks.")
 
@@ -68,6 +71,9 @@ def compare(x, y, path):
         for k in x:
             if k in y and not (path == "" and k in skip):
                 compare(x[k], y[k], f"{path}.{k}")
+    elif isinstance(x, list) and isinstance(y, list) and len(x) == len(y):
+        for k, (u, v) in enumerate(zip(x, y)):
+            compare(u, v, f"{path}[{k}]")
     elif isinstance(x, (int, float)) and isinstance(y, (int, float)) and not isinstance(x, bool) and (
             isinstance(x, float) or isinstance(y, float)):  # 710 and 710.0000000000002
         check(abs(x - y) <= 1e-9 * max(1.0, abs(x)), f"{path}: {x!r} against {y!r}")
@@ -78,6 +84,17 @@ def compare(x, y, path):
 compare(sa, sb, "")
 for k in ("mass", "momentum", "energy"):
     check(abs(sa["drift"][k] - sb["drift"][k]) <= 1e-12, f"drift.{k}: {sa['drift'][k]} against {sb['drift'][k]}")
+
+if os.path.exists(f"{a}/domain.csv"):
+    x = np.loadtxt(f"{a}/domain.csv", delimiter=",", skiprows=1)
+    y = np.loadtxt(f"{b}/domain.csv", delimiter=",", skiprows=1)
+    check(x.shape == y.shape, f"domain.csv: shapes {x.shape} and {y.shape}")
+    if x.shape == y.shape:
+        scale = np.maximum(1.0, np.nanmax(np.abs(x), axis=0))
+        err = np.nanmax(np.abs(x - y) / scale)
+        check(err <= 1e-9, f"domain.csv: differs by {err:.3e} of a column's scale")
+    check(sa["open_domain"]["releases"] > 0 and sa["open_domain"]["cuts"] > 0,
+          "the moving domain neither released nor removed: the test sees neither")
 
 files = sorted(f for f in os.listdir(f"{a}/snapshots") if f.endswith(".h5"))
 check(files == sorted(f for f in os.listdir(f"{b}/snapshots") if f.endswith(".h5")), "snapshot files")
