@@ -13,6 +13,10 @@ per-step refreshes of single arrays). Run it on an idle machine.
 
 --mode picks resolution.mode (standard, ahead, zoned, uniform); the table then also gives
 each variant's particle-steps and the largest gauge difference from the serial run.
+--deck runs another deck (relative to the source tree), --set adds settings after the
+script's own, e.g. section 6.2's moving domain:
+  bench/mpi_scaling.py --deck examples/2d/flyer_variable_domain_ref.toml --t-end 0.3 \
+      --set domain.inflow=tracked --set domain.outflow=behind_front --set domain.outflow_distance_um=250
 """
 import argparse
 import json
@@ -35,8 +39,8 @@ def deck_sets(dim, res, t_end, mode):
     return sets
 
 
-def run(prefix, threads, sets, out):
-    cmd = prefix + [IGNIS, "run", os.path.join(ROOT, "examples/2d/flyer_width.toml"), "--out", out,
+def run(prefix, threads, sets, out, deck):
+    cmd = prefix + [IGNIS, "run", os.path.join(ROOT, deck), "--out", out,
                     "--overwrite", "--set", f"threads={threads}"]
     for s in sets:
         cmd += ["--set", s]
@@ -61,8 +65,12 @@ def main():
     ap.add_argument("--t-end", type=float, default=0.1)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--mode", default="standard")
+    ap.add_argument("--deck", default="examples/2d/flyer_width.toml")
+    ap.add_argument("--set", action="append", default=[])
     a = ap.parse_args()
-    sets = deck_sets(a.dim, a.res, a.t_end, a.mode)
+    sets = deck_sets(a.dim, a.res, a.t_end, a.mode) + a.set
+    stem = os.path.splitext(os.path.basename(a.deck))[0]
+    tag = f"{a.dim}d_{a.mode}" + ("" if stem == "flyer_width" else f"_{stem}" + ("_open" if a.set else ""))
     out = os.path.join(ROOT, "bench", "out", "mpi")
     os.makedirs(out, exist_ok=True)
     variants = [("serial, 1 thread", [], 1, "serial_1"), ("serial, 2 threads (OpenMP)", [], 2, "openmp_2"),
@@ -71,21 +79,29 @@ def main():
     last = {}
     for _ in range(a.repeat):  # interleaved, so that the machine's drift hits all alike
         for name, prefix, threads, slug in variants:
-            s = run(prefix, threads, sets, os.path.join(out, f"{a.dim}d_{a.mode}_{slug}"))
+            s = run(prefix, threads, sets, os.path.join(out, f"{tag}_{slug}"), a.deck)
             walls[name].append(s["wall_s"])
             last[name] = s
     base = statistics.median(walls[variants[0][0]])
     first = last[variants[0][0]]
-    print(f"{a.dim}D flyer_width, d/dx = {a.res:g}, mode {a.mode}, t_end = {a.t_end} us, "
+    print(f"{a.dim}D {os.path.basename(a.deck)}, d/dx = {a.res:g}, mode {a.mode}, t_end = {a.t_end} us, "
           f"{first['particles']['initial']} particles, {first['steps']} steps, {first['neighbours_mean']:.1f} "
           f"neighbours, median of {a.repeat}")
     print(f"| run | wall (s) | speed-up | particle-steps | largest gauge difference from serial (GPa) |")
     print(f"|---|---:|---:|---:|---:|")
-    serial_gauges = gauges(os.path.join(out, f"{a.dim}d_{a.mode}_{variants[0][3]}"))
+    serial_gauges = gauges(os.path.join(out, f"{tag}_{variants[0][3]}"))
     for name, _, _, slug in variants:
         w = statistics.median(walls[name])
-        diff = max(abs(x - y) for x, y in zip(serial_gauges, gauges(os.path.join(out, f"{a.dim}d_{a.mode}_{slug}"))))
+        diff = max(abs(x - y) for x, y in zip(serial_gauges, gauges(os.path.join(out, f"{tag}_{slug}"))))
         print(f"| {name} | {w:.2f} | {base / w:.2f} | {last[name]['particle_steps']:.4g} | {diff:.2e} |")
+    if "open_domain" in first:
+        print()
+        print("| moving domain | releases | cuts | particles at the end | ledger closure (momentum, energy) |")
+        print("|---|---:|---:|---:|---|")
+        for name, _, _, _ in variants:
+            d = last[name]["open_domain"]
+            print(f"| {name} | {d['releases']:.0f} | {d['cuts']:.0f} | {last[name]['particles']['final']} | "
+                  f"{d['closure']['momentum']:.1e}, {d['closure']['energy']:.1e} |")
     par = last[variants[2][0]].get("parallel")
     if par:
         print()
@@ -98,7 +114,7 @@ def main():
         # evaluation, the refill after the kick) and the time-centred velocity twice.
         sent = par["bytes_sent_per_step"] / par["halo_per_evaluation_mean"]
         print(f"| bytes per halo particle per step | {sent:.0f} |")
-    json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{a.dim}d_{a.mode}.json"), "w"), indent=1)
+    json.dump({"walls": walls, "parallel": par}, open(os.path.join(out, f"scaling_{tag}.json"), "w"), indent=1)
 
 
 if __name__ == "__main__":

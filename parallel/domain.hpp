@@ -146,7 +146,7 @@ class Domain final : public Decomposition<D> {
   // stray more than the skin from its owner's leaves, the kernel outgrew the reach, or
   // `every` steps passed since the last one (the particles' order decays). Collective.
   bool must_migrate(const Set& p, const sph::Rates<D>& r, double dt, long every) const override {
-    bool due = steps_since_ >= every;
+    bool due = joined_ || steps_since_ >= every;
     double h_max = 0;
     for (std::size_t a = 0; a < p.n_real && !due; ++a) {
       h_max = std::max(h_max, p.h[a]);
@@ -158,7 +158,12 @@ class Domain final : public Decomposition<D> {
     return comm_.any(due);
   }
   void stepped() override { ++steps_since_; }
-  void route(Set& q) override { send_to_owners(q); }
+  // What joined shifts the load (a moving domain's chunk, all on the ranks ahead): the next
+  // step migrates, and repartitions if the balance drifted (measured: 2 ranks 1.04 -> 1.35).
+  void route(Set& q) override {
+    send_to_owners(q);
+    joined_ = true;
+  }
   void agree_fields(const Set& p) override { present_ = present_fields(p); }
   bool owns(const sph::Vec<D>& x) const override { return partition_->owner(point(x)) == comm_.rank(); }
 
@@ -178,6 +183,7 @@ class Domain final : public Decomposition<D> {
     }
     send_to_owners(p);
     steps_since_ = 0;
+    joined_ = false;
     ++stats_.migrations;
   }
 
@@ -281,7 +287,7 @@ class Domain final : public Decomposition<D> {
       neighbours_ = partition_->neighbours();
       index_mirrors();
     }
-    a & present_ & steps_since_ & now_ & previous_;
+    a & present_ & steps_since_ & joined_ & now_ & previous_;
     a & stats_.migrations & stats_.repartitions & stats_.fills & stats_.bytes_sent & stats_.halo_particles &
         stats_.migrated;
   }
@@ -734,6 +740,7 @@ class Domain final : public Decomposition<D> {
   std::uint64_t present_ = ~0ull;
   Plan now_, previous_;
   long steps_since_ = 0;
+  bool joined_ = false;  // particles joined through route() since the last migration
   DomainStats stats_;
 };
 
