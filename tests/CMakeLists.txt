@@ -104,9 +104,14 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
   add_test(NAME open_domain_over_ranks
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
                    ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml time.end_us=0.2 output.snapshot_interval_us=0.05)
+  add_test(NAME open_domain_over_ranks_3d  # a lattice's layers in the outflow buffer, both lateral faces open
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
+                   ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml time.end_us=0.15 output.snapshot_interval_us=0.05
+                   scene.kind=flyer_3d domain.symmetry=quarter pellet.width_mm=0.8 pellet.length_mm=1.0
+                   resolution.d_over_dx=4 gauges.positions_mm=[0.02,0.2,0.4] domain.outflow_distance_um=200)
   add_test(NAME open_domain_restart_over_ranks
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR}
                    ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml 2)
   set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks open_domain_over_ranks
-                       open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
+                       open_domain_over_ranks_3d open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()

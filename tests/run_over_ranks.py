@@ -59,9 +59,15 @@ for table in ("gauges.csv", "gauges_max.csv", "gauges_F.csv"):
 
 sa, sb = json.load(open(f"{a}/summary.json")), json.load(open(f"{b}/summary.json"))
 check(sb["parallel"]["ranks"] == 2 and "parallel" not in sa, "the parallel figures")
-# Not the run's physics: its wall time and speed, how it was split, and the share of
-# particles skipped at rest (a halo particle is never known to be at rest).
-skip = {"wall_s", "particle_steps_per_s", "parallel", "rest_skipped_fraction", "drift"}
+# Not the run's physics: its wall time and speed, how it was split, the share of particles
+# skipped at rest (a halo particle is never known to be at rest, and a migration forgets
+# what was), and the last evaluation's mean neighbour count, which is over the particles
+# not skipped.
+skip = {"wall_s", "particle_steps_per_s", "parallel", "rest_skipped_fraction", "drift", "neighbours_mean"}
+# Counts of work that round-off may move by one: a particle's I&G sub-step count is an
+# integer set by a threshold. One sub-step in ~1e6 particle-steps; a step's largest count,
+# one in ~100 steps.
+loose = {".reaction.substeps.mean": 1e-5, ".reaction.substeps.mean_of_step_max": 1e-2}
 
 
 def compare(x, y, path):
@@ -76,7 +82,7 @@ def compare(x, y, path):
             compare(u, v, f"{path}[{k}]")
     elif isinstance(x, (int, float)) and isinstance(y, (int, float)) and not isinstance(x, bool) and (
             isinstance(x, float) or isinstance(y, float)):  # 710 and 710.0000000000002
-        check(abs(x - y) <= 1e-9 * max(1.0, abs(x)), f"{path}: {x!r} against {y!r}")
+        check(abs(x - y) <= loose.get(path, 1e-9) * max(1.0, abs(x)), f"{path}: {x!r} against {y!r}")
     else:
         check(x == y, f"{path}: {x!r} against {y!r}")
 

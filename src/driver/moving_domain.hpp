@@ -445,11 +445,12 @@ struct MovingDomain : Stage<D> {
   }
 
   // Each outflow buffer particle takes the kernel-weighted mean velocity of its neighbours
-  // ahead of it (the last evaluation's lists), nearest the domain first: the buffer moves
-  // with the flow it holds back. What that changes is booked in `supplied`. Over several
-  // ranks a particle waits for the buffer particles ahead of it in the halo: rounds, with
-  // the halo's velocities refreshed between them, until every rank's buffer is set (as many
-  // as the buffer's layers where a rank boundary runs along the flight axis). Collective.
+  // ahead of it (the last evaluation's lists; not its own layer), nearest the domain first:
+  // the buffer moves with the flow it holds back. What that changes is booked in
+  // `supplied`. Over several ranks a particle waits for the buffer particles ahead of it in
+  // the halo: rounds, with the halo's velocities refreshed between them, until every rank's
+  // buffer is set (as many as the buffer's layers where a rank boundary runs along the
+  // flight axis). Collective.
   void follow_flow(Simulation<D>& sim) {
     if (cfg.outflow == Outflow::off) return;
     auto& p = sim.particles();
@@ -467,10 +468,14 @@ struct MovingDomain : Stage<D> {
     std::vector<std::uint8_t> set(sources, 1);  // 1: its velocity is final
     for (std::size_t b = p.n_real; b < sources; ++b) set[b] = p.held[b] != outflow_buffer;
     for (std::uint32_t a : pending) set[a] = 0;
+    // Ahead by more than a round-off of h: a lattice's layer stays one layer (particles side
+    // by side drift apart by 1e-16 of h, which would make one of them ahead of the other,
+    // and which one depends on the order of sums: the ranks').
     auto ahead = [&](std::uint32_t a, auto&& f) {
+      const double layer = p.x[a][0] + 1e-9 * p.h[a];
       for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
         const std::uint32_t b = nl.index[k];
-        if (b < sources && p.x[b][0] > p.x[a][0]) f(b);  // images and what is behind left out
+        if (b < sources && p.x[b][0] > layer) f(b);  // images and what is behind left out
       }
     };
     // This step's changes are summed apart and added once: a run adds ~1e7 of them, and
