@@ -65,9 +65,10 @@ check(sb["parallel"]["ranks"] == 2 and "parallel" not in sa, "the parallel figur
 # not skipped.
 skip = {"wall_s", "particle_steps_per_s", "parallel", "rest_skipped_fraction", "drift", "neighbours_mean"}
 # Counts of work that round-off may move by one: a particle's I&G sub-step count is an
-# integer set by a threshold. One sub-step in ~1e6 particle-steps; a step's largest count,
-# one in ~100 steps.
-loose = {".reaction.substeps.mean": 1e-5, ".reaction.substeps.mean_of_step_max": 1e-2}
+# integer set by a threshold. A few sub-steps in ~1e5 reacting particle-steps (measured
+# 1.3e-5 with mode grid, whose h field agrees to its solver's tolerance); a step's largest
+# count, one in ~100 steps.
+loose = {".reaction.substeps.mean": 1e-4, ".reaction.substeps.mean_of_step_max": 1e-2}
 
 
 def compare(x, y, path):
