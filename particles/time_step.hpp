@@ -336,7 +336,7 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   if (strength) w.S_half.resize(n);
   const bool stretch = p.has_stretch();
   if (stretch) w.stretch_half.resize(n);
-  const bool any_held = !p.held.empty();
+  bool any_held = !p.held.empty();
   if (any_held) book_held_kick(p, r.dv, h, w.held_back);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
@@ -367,7 +367,10 @@ void advance(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
   }
   w.since_last_evaluation = dt;
   p.drop_ghosts();
-  if (insert(p)) admit_held(p, w, n, strength);
+  if (insert(p)) {
+    admit_held(p, w, n, strength);
+    any_held = !p.held.empty();  // also on a rank that had no particles (no held array) before
+  }
   evaluate(p, w, prm, bc, derive);
   if (any_held) book_held_kick(p, r.dv, h, w.held_back);
 #pragma omp parallel for schedule(static)

@@ -451,13 +451,20 @@ class Simulation {
         lo[k] = std::numeric_limits<double>::infinity();
         hi[k] = -lo[k];
       }
-      for (std::size_t a = 0; a < p.n_real; ++a) {
-        h_max = std::max(h_max, p.h[a]);
-        for (int k = 0; k < D; ++k) {
-          lo[k] = std::min(lo[k], p.x[a][k]);
-          hi[k] = std::max(hi[k], p.x[a][k]);
+      // The box holds the stages' particles kept apart too (a restart's reserve, which
+      // enters later): beyond it they would all fall in its last leaves.
+      auto cover = [&](const sph::ParticleSet<D>& q) {
+        for (std::size_t a = 0; a < q.n_real; ++a) {
+          h_max = std::max(h_max, q.h[a]);
+          for (int k = 0; k < D; ++k) {
+            lo[k] = std::min(lo[k], q.x[a][k]);
+            hi[k] = std::max(hi[k], q.x[a][k]);
+          }
         }
-      }
+      };
+      cover(p);
+      for (auto& s : stages_)
+        if (const auto* q = s->kept_apart()) cover(*q);
       std::vector<double> down(lo.begin(), lo.end()), up(hi.begin(), hi.end());
       down.push_back(-h_max);
       comm_.min(down);
