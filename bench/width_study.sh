@@ -3,7 +3,7 @@
 # Kapton flyer for W = 200, 300 and 600 um at spacing 5 um (d/dx = 15), and the 1D value
 # (W infinite) at the same spacing. Each search bisects flyer.velocity_km_s to 0.05 km/s,
 # criterion: the 1.3 mm pellet detonates by 0.35 us by the front rule (runs stop at
-# detonation); W = 300 and 200 um once more by the pressure rule.
+# detonation); W = 600, 300 and 200 um once more by the pressure rule.
 #   bash bench/width_study.sh [IGNIS] [OUT]      (about three hours on 2 cores)
 set -euo pipefail
 IGNIS=${1:-build/ignis}
@@ -23,7 +23,9 @@ done
 # The pressure rule for the narrow flyers: their detonations diverge from a source narrower
 # than the pellet and run at 0.90-0.93 D_CJ, below the speed rule's 0.95, above P_CJ; the
 # sustain must outlast the impact's decaying overdriven burn (bench/RESULTS.md, issue 10).
-for spec in 300:2.8:4.4 200:2.5:5.0; do
+# W = 600 um: its bisection reaches 2.325 km/s, which fails (c^2 < 0 in the pellet torn at
+# its far face after breakout); RESULTS gives the runs that finish its bracket.
+for spec in 600:2.2:2.7 300:2.8:4.4 200:2.5:5.0; do
   IFS=: read -r W lo hi <<< "$spec"
   "$IGNIS" sweep examples/2d/flyer_width.toml --critical flyer.velocity_km_s=$lo:$hi "${common[@]}" \
     --set flyer.width_um=$W --set reaction.front_pressure_fraction=1 --set reaction.front_sustain_mm=0.4 \
