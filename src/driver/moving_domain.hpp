@@ -84,19 +84,6 @@ inline Budget over_ranks(Budget b, const parallel::Comm& comm) {
   return b;
 }
 
-// The held-back totals of the step workspaces of every rank.
-template <int D>
-sph::HeldBack<D> held_back_over_ranks(const Simulation<D>& sim) {
-  sph::HeldBack<D> b = sim.work().held_back;
-  if (!sim.comm().distributed()) return b;
-  std::vector<double> v(b.momentum.data(), b.momentum.data() + D);
-  v.push_back(b.energy);
-  sim.comm().sum(v);
-  for (int k = 0; k < D; ++k) b.momentum[k] = v[k];
-  b.energy = v[D];
-  return b;
-}
-
 // The budget of p's real particles for which `which(a)` holds.
 template <int D, class Which>
 Budget budget_of(const sph::ParticleSet<D>& p, std::size_t materials, Which&& which) {
@@ -318,7 +305,7 @@ struct MovingDomain : Stage<D> {
   io::Json ledger(const Simulation<D>& sim, double momentum_scale, double energy_scale) const {
     const auto& p = sim.particles();
     const Budget inside = over_ranks(budget_of(p, geo.materials, [](std::size_t) { return true; }), sim.comm());
-    const sph::HeldBack<D> back = held_back_over_ranks(sim);
+    const sph::HeldBack<D> back = sim.held_back_over_ranks();
     auto budget_json = [](const Budget& b) {
       io::Json j(io::Json::Object{});
       j.set("mass", b.mass);
@@ -360,7 +347,7 @@ struct MovingDomain : Stage<D> {
   };
   Closure closure(const Simulation<D>& sim) const {
     const Budget inside = over_ranks(budget_of(sim.particles(), geo.materials, [](std::size_t) { return true; }), sim.comm());
-    const sph::HeldBack<D> back = held_back_over_ranks(sim);
+    const sph::HeldBack<D> back = sim.held_back_over_ranks();
     return {inside.mass - (inside_at_start.mass + added.mass - removed.mass),
             inside.momentum - (inside_at_start.momentum + added.momentum - removed.momentum - back.momentum[0] + supplied.momentum),
             inside.energy - (inside_at_start.energy + added.energy - removed.energy - back.energy + supplied.energy)};

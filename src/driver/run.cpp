@@ -423,7 +423,7 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
     const auto& nl = sim.work().neighbours;
     std::vector<double> listed = {static_cast<double>(nl.entries()), static_cast<double>(nl.particles() - nl.skipped)};
     comm.sum(listed);
-    f.neighbours_mean = !comm.distributed() ? nl.mean() : listed[1] > 0 ? listed[0] / listed[1] : 0.0;
+    f.neighbours_mean = listed[1] > 0 ? listed[0] / listed[1] : 0.0;
   }
   f.rest_skipped = comm.sum(sim.work().rest.skipped_total) / std::max(1.0, comm.sum(sim.work().rest.evaluated));
   if (comm.distributed()) f.parallel = parallel_figures(sim);

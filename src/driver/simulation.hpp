@@ -322,11 +322,19 @@ class Simulation {
       mine & *q;
       domain_->write_particles(dir + "/" + apart_files_.back(), *q, static_cast<std::uint64_t>(steps_), mine.bytes());
     }
-    std::vector<double> back(work_.held_back.momentum.data(), work_.held_back.momentum.data() + D);
-    back.push_back(work_.held_back.energy);
-    comm_.sum(back);
-    for (int k = 0; k < D; ++k) held_back_total_.momentum[k] = back[k];
-    held_back_total_.energy = back[D];
+    held_back_total_ = held_back_over_ranks();
+  }
+  // What the integrator withheld from held particles (StepWorkspace::held_back), summed
+  // over the ranks. Collective.
+  sph::HeldBack<D> held_back_over_ranks() const {
+    sph::HeldBack<D> b = work_.held_back;
+    if (!comm_.distributed()) return b;
+    std::vector<double> v(b.momentum.data(), b.momentum.data() + D);
+    v.push_back(b.energy);
+    comm_.sum(v);
+    for (int k = 0; k < D; ++k) b.momentum[k] = v[k];
+    b.energy = v[D];
+    return b;
   }
   // Where a checkpoint to be loaded keeps its particles (a distributed run's).
   void set_checkpoint_directory(std::string dir) { checkpoint_dir_ = std::move(dir); }
