@@ -15,7 +15,7 @@ impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.
 The detonation study runs d = 50 um at 3.0 km/s into a 6.5 mm pellet (the reactive deck) at
 spacings 5 and 2.5 um with h = 2 and 1.5 dx and fits the front's trajectory (front.csv) over
 3-5.8 mm, well past the overdriven start. Runs go to bench/out/shock/, one at a time; tables
-print as Markdown.
+print as Markdown. IGNIS_SET="key=value ..." adds settings to every run.
 """
 import csv
 import json
@@ -28,6 +28,8 @@ IGNIS = os.environ.get("IGNIS", os.path.join(ROOT, "build", "ignis"))
 OUT = os.path.join(ROOT, "bench", "out", "shock")
 DECK = os.path.join(ROOT, "examples", "1d", "flyer_inert.toml")
 REF = os.path.join(ROOT, "bench", "out", "lagrangian_d50_v2.2_fine")
+# Settings added to every run (IGNIS_SET="key=value key=value"), e.g. a scheme to compare.
+EXTRA = os.environ.get("IGNIS_SET", "").split()
 GAUGES = ["0.02", "0.3", "0.5", "0.7", "0.9"]
 SCHEMES = {
     "default (static 1, beta 4 alpha, h 2 dx)": [],
@@ -57,7 +59,7 @@ def run(name, sets):
     out = os.path.join(OUT, name)
     args = [IGNIS, "run", "--overwrite", DECK, "--out", out, "--set", "output.snapshots=false",
             "--set", "gauges.interval_ns=0.05", "--set", "threads=1"]
-    for s in sets:
+    for s in [*sets, *EXTRA]:
         args += ["--set", s]
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "summary.json")) as f:

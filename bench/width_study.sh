@@ -23,12 +23,14 @@ done
 # The pressure rule for the narrow flyers: their detonations diverge from a source narrower
 # than the pellet and run at 0.90-0.93 D_CJ, below the speed rule's 0.95, above P_CJ; the
 # sustain must outlast the impact's decaying overdriven burn (bench/RESULTS.md, issue 10).
-# W = 600 um: its bisection reaches 2.325 km/s, which fails (c^2 < 0 in the pellet torn at
-# its far face after breakout); RESULTS gives the runs that finish its bracket.
-for spec in 600:2.2:2.7 300:2.8:4.4 200:2.5:5.0; do
-  IFS=: read -r W lo hi <<< "$spec"
+# W = 600 um runs with each particle's own work (sph.work_split = own): its bisection
+# reaches 2.325 km/s, where the equal split fails (c^2 < 0 in the pellet released at its far
+# face after breakout; bench/RESULTS.md).
+for spec in 600:2.2:2.7:own 300:2.8:4.4:equal 200:2.5:5.0:equal; do
+  IFS=: read -r W lo hi split <<< "$spec"
   "$IGNIS" sweep examples/2d/flyer_width.toml --critical flyer.velocity_km_s=$lo:$hi "${common[@]}" \
     --set flyer.width_um=$W --set reaction.front_pressure_fraction=1 --set reaction.front_sustain_mm=0.4 \
+    --set sph.work_split=$split \
     --out "$OUT/W_${W}_pressure" > "$OUT/W_${W}_pressure.log" 2>&1 || tail -n 1 "$OUT/W_${W}_pressure.log"
 done
 for d in "$OUT"/W_*/; do

@@ -90,6 +90,25 @@ double work_rate(double m_b, const Vec<D>& vab, const Vec<D>& g) {
   return -(0.5 * m_b * vab.dot(g));
 }
 
+// The own split's shift of the pair vector (SphParams::own_work): g_a - g_b, the difference
+// of the two particles' own parts of g_ab, so that -1/2 m_b (g_ab + shift) . u_ab is a's own
+// pressure and stress work plus half the symmetric (viscous, core, tensile) work. Swapping a
+// and b leaves it unchanged while g_ab changes sign: what it adds to a's share it takes from
+// b's, and the pair's two shares still sum to its work.
+template <int D>
+Vec<D> own_pressure_shift(double P_over_rho2_a, double P_over_rho2_b, double F,
+                          const Vec<D>& rab, bool coupled) {
+  const double diff = coupled ? P_over_rho2_a - P_over_rho2_b
+                              : std::max(P_over_rho2_a, 0.0) - std::max(P_over_rho2_b, 0.0);
+  return -(diff * F) * rab;
+}
+
+template <int D>
+Vec<D> own_strength_shift(const Tensor<D>& S_over_rho2_a, const Tensor<D>& S_over_rho2_b,
+                          double F, const Vec<D>& rab) {
+  return F * ((S_over_rho2_a - S_over_rho2_b) * rab);
+}
+
 // v_ab . r_ab of the two particles' velocities reconstructed at the pair's midpoint, as the
 // viscosity sees it: v_a - phi/2 G_a r_ab and v_b + phi/2 G_b r_ab (G = dv_k/dx_l), phi van
 // Leer's limiter of the projections r.G_a.r and r.G_b.r, with the whole jump back for a

@@ -201,8 +201,11 @@ struct Rates {
   std::vector<double> lap_e, v_sig;    // Eq. 2.7 of thermal e (same material); Eq. 2.32
   std::vector<double> closest;         // the distance to the nearest neighbour
   std::vector<Tensor<D>> dS;           // Eq. 2.13 (strength only)
-  // Per neighbour entry k of particle a: the acceleration of a from b is m_b g[k]. Kept so
-  // that the step can book the work of these forces with time-centred velocities.
+  // Per neighbour entry k of particle a: the pair vector whose work heats a,
+  // de_a = -1/2 m_b g[k] . u_ab (pair_terms.hpp, work_rate). Under the equal split it is
+  // the force itself (the acceleration of a from b is m_b g_ab); under the own split,
+  // g_ab + (g_a - g_b), a's share doubled. Kept so that the step can book the work with
+  // time-centred velocities.
   std::vector<Vec<D>> g;
   // Per-particle factors of the pair terms, for real and ghost particles alike.
   std::vector<double> P_over_rho2, volume;

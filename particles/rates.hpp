@@ -145,6 +145,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
   const double core_radius = prm.core.radius;
   const double tensile_exponent = prm.tensile.exponent;
   const double inv_W_ref = T.tensile ? pair::tensile_reference<D>(prm.tensile.h_over_dx) : 0.0;
+  const bool own_work = prm.own_work;
 
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
@@ -186,9 +187,13 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       const double alpha_ab = 0.5 * (p.alpha[a] + p.alpha[b]);
       const double Pi = viscosity(alpha_ab, beta_ratio, c_ab, inv_rho_ab, h_ab, vdotr_visc, r2, eps);
       Vec<D> g = pair::pressure_force<D>(r.P_over_rho2[a], r.P_over_rho2[b], Pi, F, rab, coupled);
+      Vec<D> shift = Vec<D>::Zero();  // the own split's (SphParams::own_work)
+      if (own_work) shift = pair::own_pressure_shift<D>(r.P_over_rho2[a], r.P_over_rho2[b], F, rab, coupled);
       if constexpr (T.strength)
-        if (coupled && (str || strength_of(prm, p.material[b])))
+        if (coupled && (str || strength_of(prm, p.material[b]))) {
           g += pair::strength_force<D>(r.S_over_rho2[a], r.S_over_rho2[b], F, rab);
+          if (own_work) shift += pair::own_strength_shift<D>(r.S_over_rho2[a], r.S_over_rho2[b], F, rab);
+        }
       // The core only within its reach: adding its zero would turn a -0 of g into +0.
       if constexpr (T.core)
         if (pair::in_contact_core(dist, core_radius, r.spacing[a], r.spacing[b]))
@@ -199,8 +204,9 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
         if (same)
           g += pair::tensile_force<D>(W, h_ab, inv_W_ref, tensile_exponent, F, r.R_tensile[a],
                                       r.R_tensile[b], rab);
-      r.g[k] = g;
       dv += p.m[b] * g;
+      if (own_work) g += shift;
+      r.g[k] = g;
       work += pair::work_rate<D>(p.m[b], vab, g);
       dlnrho += pair::density_rate(r.volume[b], vdotr, F);
       v_sig = std::max(v_sig, pair::signal_speed(c_ab, vdotr, inv_dist, beta_ratio * alpha_ab));

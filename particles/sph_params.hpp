@@ -98,6 +98,13 @@ struct SphParams {
   bool contact_no_tension = true;
   ContactCore core;
   bool skip_rest = true;  // skip the particles of the region still at rest (rest_region.hpp)
+  // How a pair's work -m_a m_b g_ab . u_ab heats its two particles (rates.hpp, pair_loop):
+  // false, half each (Owen's compatible split); true, each its own pressure and stress work,
+  // -m_a m_b (g_a + g_sym / 2) . u_ab, with g_sym the viscous, core and tensile parts. Both
+  // conserve the pair's energy. The equal split gives a particle at a free face half of its
+  // compressed neighbour's expansion work: released HNS-IV fell below its rest energy, where
+  // JWL has c^2 < 0 (docs/physics.md).
+  bool own_work = false;
   DissipationParams dissipation;
   std::vector<MaterialProps> materials;  // by material index
   TensileCorrection tensile;

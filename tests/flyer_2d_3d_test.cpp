@@ -118,14 +118,23 @@ TEST(Flyer2D, HalfDomainMatchesTheFullDomain) {
 // antisymmetric and the energy is closed with the work at time-centred velocities; the
 // mirror planes do no work and exert no force along x. Measured when written: momentum
 // 2.9e-15 (2D) and 7.7e-16 (3D), energy 1.0e-14 in both; the bounds leave 100x for the
-// round-off of other compilers and thread counts.
+// round-off of other compilers and thread counts. The own split of the work
+// (sph.work_split = own) moves heat between the two particles of a pair and conserves the
+// same (energy 1.4e-14 measured).
 TEST(Flyer2D, ConservesMomentumAndEnergyWithSymmetryPlanes) {
-  const std::string dir = test::fresh_dir("conserve_2d");
-  ASSERT_EQ(test::run_deck(kSmallFlyer2D, {"domain.symmetry=half", "flyer.strength=kapton_dupont"}, dir).exit_code, 0);
-  const auto s = summary(dir);
-  EXPECT_LT(s.at("drift").at("mass").number(), 1e-14);
-  EXPECT_LT(s.at("drift").at("momentum").number(), 1e-13);
-  EXPECT_LT(s.at("drift").at("energy").number(), 1e-12);
+  for (const char* split : {"equal", "own"}) {
+    const std::string dir = test::fresh_dir(std::string("conserve_2d_") + split);
+    ASSERT_EQ(test::run_deck(kSmallFlyer2D,
+                             {"domain.symmetry=half", "flyer.strength=kapton_dupont",
+                              std::string("sph.work_split=") + split},
+                             dir)
+                  .exit_code,
+              0);
+    const auto s = summary(dir);
+    EXPECT_LT(s.at("drift").at("mass").number(), 1e-14) << split;
+    EXPECT_LT(s.at("drift").at("momentum").number(), 1e-13) << split;
+    EXPECT_LT(s.at("drift").at("energy").number(), 1e-12) << split;
+  }
 }
 
 TEST(Flyer3D, ConservesMomentumAndEnergy) {

@@ -271,6 +271,61 @@ TEST(PairTerms, WorkIsSharedAndConservesEnergy) {
   EXPECT_EQ(pair::work_rate<2>(2.0, Vec<2>(1.0, 2.0), Vec<2>(3.0, -1.0)), -1.0);
 }
 
+// The own split (SphParams::own_work): with g_ab + shift_ab in place of g_ab, each particle
+// gets its own pressure and stress work, -m_b (P_a / rho_a^2 F r_ab - S_a / rho_a^2 . r_ab F)
+// . v_ab for a, plus half of the viscous, core and tensile work; the two shares still sum to
+// the pair's work (the kinetic energy the force takes), for coupled and uncoupled pairs.
+template <int D>
+void own_work_is_each_ones_and_conserves_energy() {
+  std::mt19937 rng(41 + D);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Particle<D> a = random_particle<D>(rng), b = random_particle<D>(rng);
+    for (bool coupled : {true, false}) {
+      const PairValues<D> ab = pair_values(a, b), ba = pair_values(b, a);
+      const Forces<D> fab = forces(a, b, coupled, 0.1), fba = forces(b, a, coupled, 0.1);
+      const Vec<D> g_ab = fab.viscous + fab.strength + fab.core + fab.tensile;
+      const Vec<D> g_ba = fba.viscous + fba.strength + fba.core + fba.tensile;
+      const Vec<D> shift_ab =
+          pair::own_pressure_shift<D>(a.P_over_rho2(), b.P_over_rho2(), ab.F, ab.rab, coupled) +
+          pair::own_strength_shift<D>(a.S_over_rho2, b.S_over_rho2, ab.F, ab.rab);
+      const Vec<D> shift_ba =
+          pair::own_pressure_shift<D>(b.P_over_rho2(), a.P_over_rho2(), ba.F, ba.rab, coupled) +
+          pair::own_strength_shift<D>(b.S_over_rho2, a.S_over_rho2, ba.F, ba.rab);
+      const double de_a = pair::work_rate<D>(b.m, ab.vab, Vec<D>(g_ab + shift_ab));
+      const double de_b = pair::work_rate<D>(a.m, ba.vab, Vec<D>(g_ba + shift_ba));
+      // a's own part of the force, by hand: its pressure (contact: only a push) and stress,
+      // and half of the rest.
+      const double P_a = coupled ? a.P_over_rho2() : std::max(a.P_over_rho2(), 0.0);
+      const Vec<D> own_a = -P_a * ab.F * ab.rab + ab.F * (a.S_over_rho2 * ab.rab);
+      const Vec<D> shared = g_ab - fab.pressure - fab.strength;  // viscous, core, tensile
+      const double expected_a = -b.m * ab.vab.dot(own_a + 0.5 * shared);
+      const double scale = b.m * ab.vab.norm() * (g_ab.norm() + own_a.norm());
+      EXPECT_NEAR(de_a, expected_a, 1e-14 * scale) << "D = " << D << ", trial " << trial;
+      const double kinetic = a.m * a.v.dot(b.m * g_ab) + b.m * b.v.dot(a.m * g_ba);
+      const double total = a.m * b.m * (g_ab.norm() * (a.v.norm() + b.v.norm()) +
+                                        shift_ab.norm() * ab.vab.norm());
+      EXPECT_NEAR(kinetic + a.m * de_a + b.m * de_b, 0.0, 1e-14 * total) << "D = " << D;
+    }
+  }
+  // A particle at P = 0 beside a compressed one, parting (a free face released): the equal
+  // split cools it by half its neighbour's expansion work, the own split leaves it alone.
+  const Vec<1> rab(-0.5), vab(-1.0);  // a left of b, moving apart
+  const double F = Wendland<1>::value_and_gradient(0.5, 1.0).F;
+  const Vec<1> g = pair::pressure_force<1>(0.0, 2.0, 0.0, F, rab, true);
+  const Vec<1> shift = pair::own_pressure_shift<1>(0.0, 2.0, F, rab, true);
+  EXPECT_LT(pair::work_rate<1>(1.0, vab, g), 0.0);
+  EXPECT_EQ(pair::work_rate<1>(1.0, vab, Vec<1>(g + shift)), 0.0);
+  // ... and the compressed one expands by the whole of the pair's work, twice its equal share.
+  EXPECT_DOUBLE_EQ(pair::work_rate<1>(1.0, Vec<1>(-vab), Vec<1>(-g + shift)),
+                   2.0 * pair::work_rate<1>(1.0, Vec<1>(-vab), Vec<1>(-g)));
+}
+
+TEST(PairTerms, OwnWorkIsEachOnesAndConservesEnergy) {
+  own_work_is_each_ones_and_conserves_energy<1>();
+  own_work_is_each_ones_and_conserves_energy<2>();
+  own_work_is_each_ones_and_conserves_energy<3>();
+}
+
 // d(ln rho_a)/dt = V_b v_ab . r_ab F: the same v.r F for both, compression (v.r < 0,
 // F < 0) raises both densities; the signal speed is the pair's.
 template <int D>

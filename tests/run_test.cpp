@@ -96,6 +96,7 @@ TEST(Run, ImaginarySoundSpeedStopsLoudlyAndKeepsTheLastSnapshot) {
   EXPECT_NE(out.exit.find("particle"), std::string::npos) << out.exit;
   EXPECT_NE(out.exit.find("rho ="), std::string::npos) << out.exit;
   EXPECT_NE(out.exit.find("at step"), std::string::npos) << out.exit;
+  EXPECT_NE(out.exit.find("sph.work_split"), std::string::npos) << out.exit;  // the remedy for a release
   const std::string s = test::read_file(dir + "/summary.json");
   EXPECT_NE(s.find("imaginary sound speed"), std::string::npos);
   // The initial snapshot and the failing state's snapshot, both in the series.

@@ -256,6 +256,11 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("sph.tensile_exponent", 4, 0, 100, "exponent n of f^n", true));
   s.push_back(choice("sph.contact", "no_tension", {"no_tension", "bonded"},
                      "flyer-pellet interface: transmits no tension, or is bonded"));
+  s.push_back(choice("sph.work_split", "equal", {"equal", "own"},
+                     "how a pair's work heats its two particles: half each (the compatible "
+                     "update's equal split), or each its own pressure and stress work with "
+                     "the viscous and contact work halved: for material released at a free "
+                     "face that reaches c^2 < 0 (docs/physics.md)"));
   s.push_back(boolean("sph.skip_rest", true,
                       "skip the particles still at rest among neighbours at rest, whose rates "
                       "are exactly zero (the result is bitwise the same; false: compute all)"));

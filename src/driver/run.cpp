@@ -375,8 +375,14 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
       return true;
     });
   } catch (const UnphysicalState& e) {
-    fail(fmt::format("{} at step {}, t = {:.6g} us: {}", e.what(), sim.steps(), sim.time(),
-                     particle_state(p, e.particle)));
+    // Released material below its rest energy is where the equal split of the pair work
+    // takes it (docs/physics.md, "Who gets a pair's work").
+    const bool hint = !cfg.sph.own_work && std::string(e.what()).find("c^2 < 0") != std::string::npos;
+    fail(fmt::format("{} at step {}, t = {:.6g} us: {}{}", e.what(), sim.steps(), sim.time(),
+                     particle_state(p, e.particle),
+                     hint ? " (if this is material released at a free face, sph.work_split = "
+                            "\"own\" gives each particle its own expansion work)"
+                          : ""));
   } catch (const io::OutputError& e) {
     fail(fmt::format("output failed at step {}: {}", sim.steps(), e.what()));
   } catch (const std::bad_alloc&) {
