@@ -156,6 +156,8 @@ def detonation():
                     "--set", "pellet.length_mm=6.5", "--set", "time.end_us=1.0",
                     "--set", "gauges.positions_mm=[0.5]", "--set", f"resolution.h_over_dx={eta}",
                     "--set", "threads=1"]
+            for extra in EXTRA:
+                args += ["--set", extra]
             subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             f = columns(os.path.join(out, "front.csv"))
             pts = [(t, x) for t, x in zip(f["t_us"], f["depth_mm"]) if 3.0 <= x <= 5.8]

@@ -44,4 +44,17 @@ struct Wendland {
   static double gradient_factor(double r, double h) { return value_and_gradient(r, h).F; }
 };
 
+// The first moment of the 1D kernel gradient on a uniform lattice of spacing dx = h / q,
+// -sum_{b != a} dx (x_a - x_b)^2 F_ab: 1 in the continuum, 0.988 at q = 1.5 and 0.996 at 2
+// (it oscillates towards 1 as q grows). The SPH gradient and divergence of a linear field on
+// such a lattice are that fraction of the exact ones, so waves run at it times c.
+inline double lattice_moment_1d(double q) {
+  double m = 0;
+  for (int k = 1; k < 2.0 * q; ++k) {
+    const double r = k / q;  // in units of h, with h = 1
+    m -= 2.0 * (1.0 / q) * r * r * Wendland<1>::gradient_factor(r, 1.0);
+  }
+  return m;
+}
+
 }  // namespace ignis::sph

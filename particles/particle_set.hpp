@@ -209,6 +209,7 @@ struct Rates {
   std::vector<Vec<D>> g;
   // Per-particle factors of the pair terms, for real and ghost particles alike.
   std::vector<double> P_over_rho2, volume;
+  std::vector<double> inv_moment;  // 1 / the lattice moment (SphParams::moment_correction)
   std::vector<double> spacing;  // the contact core's s_a (rates.hpp)
   std::vector<double> e_thermal;  // the energy conduction acts on (rates.hpp)
   std::vector<Tensor<D>> S_over_rho2, R_tensile;  // strength; Monaghan's R (2000)

@@ -59,11 +59,14 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
   if (tensile) r.R_tensile.resize(n);
   const bool core = prm.core.enabled;
   if (core) r.spacing.resize(n);
+  const bool moment = D == 1 && prm.moment_correction;
+  if (moment) r.inv_moment.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double inv_rho2 = 1.0 / (p.rho[a] * p.rho[a]);
     r.P_over_rho2[a] = p.P[a] * inv_rho2;
     r.volume[a] = p.m[a] / p.rho[a];
+    if (moment) r.inv_moment[a] = 1.0 / lattice_moment_1d(std::max(p.h[a] / r.volume[a], 1.0));
     if (core) r.spacing[a] = contact_spacing<D>(prm.materials[static_cast<std::size_t>(p.material[a])], p.m[a]);
     r.e_thermal[a] = thermal_energy(p, prm, a);
     if (p.has_strength()) r.S_over_rho2[a] = p.S[a] * inv_rho2;
@@ -146,6 +149,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
   const double tensile_exponent = prm.tensile.exponent;
   const double inv_W_ref = T.tensile ? pair::tensile_reference<D>(prm.tensile.h_over_dx) : 0.0;
   const bool own_work = prm.own_work;
+  const bool moment = D == 1 && prm.moment_correction;
 
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
@@ -168,7 +172,8 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       const double h_ab = 0.5 * (p.h[a] + p.h[b]);
       const double dist = std::sqrt(r2);
       const double inv_dist = 1.0 / dist;
-      const auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
+      auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
+      if (moment) F *= 0.5 * (r.inv_moment[a] + r.inv_moment[b]);
       const Vec<D> vab = p.v[a] - p.v[b];
       const double vdotr = vab.dot(rab);
       const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);

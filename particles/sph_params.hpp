@@ -105,6 +105,14 @@ struct SphParams {
   // compressed neighbour's expansion work: released HNS-IV fell below its rest energy, where
   // JWL has c^2 < 0 (docs/physics.md).
   bool own_work = false;
+  // 1D: every pair's kernel gradient divided by the mean of the two particles' lattice
+  // moments (kernel.hpp, lattice_moment_1d at q = h rho / m, the particle's own spacing), so
+  // that the gradient and divergence of a linear field are exact on a uniform lattice and
+  // waves run at c, not at 0.996 c (h = 2 dx) or 0.988 c (1.5 dx). The factor is
+  // pair-symmetric: momentum and energy are conserved as before. Below q = 1 (material
+  // expanded to half its spacing at h = 2 dx) it keeps q = 1's 1 / 0.9375. The velocity
+  // gradient of the Cullen-Dehnen switch and the reconstruction is not corrected.
+  bool moment_correction = true;
   DissipationParams dissipation;
   std::vector<MaterialProps> materials;  // by material index
   TensileCorrection tensile;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "particles/time_step.hpp"
 #include "src/materials/strength.hpp"
@@ -76,15 +77,37 @@ TEST(Deviator, RadialReturnLandsOnTheYieldSurface) {
 }
 
 // A Kapton bar [0, 2 mm) hit by a Kapton flyer [-0.4, 0) at 50 m/s (particle velocity
-// 25 m/s, S_xx = 11 MPa, below 2/3 Y0 = 32 MPa: elastic). The half-amplitude point of the
-// velocity front moves at the longitudinal speed c_L = sqrt(C0^2 + 4G/(3 rho0)) = 2.893 km/s,
-// 5.7 % above the bulk sound speed C0 = 2.737 km/s; the stress behind it is -rho0 c_L u.
+// u = 25 m/s, S_xx = 11 MPa, below 2/3 Y0 = 32 MPa: elastic). The velocity front moves at the
+// speed U of the elastic Hugoniot from rest: rho0 U u = P(rho, e) + 4/3 G ln(rho / rho0) with
+// rho = rho0 / (1 - u / U) and e = u^2 / 2 (the jump conditions, Mie-Grueneisen's P, the
+// deviator that uniaxial strain builds), 2.926 km/s: 1.1 % above the small-amplitude
+// longitudinal speed c_L = sqrt(C0^2 + 4G/(3 rho0)) = 2.893 km/s (the Hugoniot's slope), 6.9 %
+// above the bulk sound speed C0 = 2.737 km/s; the stress behind it is -rho0 U u.
 
+// Where v falls through `level` for the last time along x (particles sorted along x),
+// linear between the two particles that straddle it: a position finer than the spacing.
 double front_position(const sph::ParticleSet<1>& p, double level) {
   double x = -1;
-  for (std::size_t a = 0; a < p.n_real; ++a)  // particles are sorted along x
-    if (p.x[a][0] > 0 && p.v[a][0] >= level) x = std::max(x, p.x[a][0]);
+  for (std::size_t a = 0; a + 1 < p.n_real; ++a) {
+    const double v0 = p.v[a][0], v1 = p.v[a + 1][0];
+    if (p.x[a][0] > 0 && v0 >= level && v1 < level)
+      x = p.x[a][0] + (v0 - level) / (v0 - v1) * (p.x[a + 1][0] - p.x[a][0]);
+  }
   return x;
+}
+
+// U of the elastic Hugoniot above: U = sqrt(U f(U)) with f(U) = sigma(U) / (rho0 u) (the
+// plain iteration U = f(U) alternates, f being about c^2 / U).
+double elastic_hugoniot_speed(const Material& m, double G, double u) {
+  const double rho0 = m.rho0();
+  double U = 3.0;
+  for (int it = 0; it < 200; ++it) {
+    const double rho = rho0 / (1.0 - u / U);
+    const double sigma = material_state(m, rho, 0.5 * u * u, 0.0, nullptr).P +
+                         4.0 / 3.0 * G * std::log(rho / rho0);
+    U = std::sqrt(U * sigma / (rho0 * u));
+  }
+  return U;
 }
 
 TEST(ElasticPrecursor, TravelsAtTheLongitudinalSoundSpeed) {
@@ -117,15 +140,21 @@ TEST(ElasticPrecursor, TravelsAtTheLongitudinalSoundSpeed) {
     fronts.emplace_back(sim.time(), front_position(sim.particles(), 0.25 * v));
   }
   const double c_L = std::sqrt(C0 * C0 + 4.0 * G / (3.0 * rho0));
+  const double U = elastic_hugoniot_speed(kapton, G, 0.5 * v);
+  EXPECT_NEAR(U, 2.926, 1e-3);  // the Hugoniot by hand, as above
   const double speed = (fronts[1].second - fronts[0].second) / (fronts[1].first - fronts[0].first);
   // The front's shape settles within a few h; over 0.3 us the half-amplitude point's speed
-  // is the wave speed to well under the 5.7 % that separates c_L from C0.
-  EXPECT_NEAR(speed, c_L, 0.005 * c_L) << "bulk speed would be " << C0;
+  // is the wave speed. Measured: 2.9228 (-0.11 %); 0.5 % keeps c_L (-1.1 %) out. Without the
+  // lattice moment correction (sph.moment_correction) it is 2.8868, 1.3 % slow: the
+  // gradient's moment 80/81 at h = 1.5 dx, which the test's first form (against c_L, at the
+  // particles' positions) had cancelled against the Hugoniot's 1.1 %.
+  std::printf("elastic front %.4f km/s, the Hugoniot's %.4f\n", speed, U);
+  EXPECT_NEAR(speed, U, 0.005 * U) << "c_L " << c_L << ", bulk speed " << C0;
   // Behind the front and ahead of the release from the flyer's rear (it enters the bar at
   // 2 x 0.4 / c_L = 0.28 us and is at 0.64 mm by 0.5 us; the front is at 1.45 mm), averaged
   // over [0.75, 1.35] mm where the undamped elastic ringing (about 8 %) averages out: the
-  // stress and particle velocity obey the impedance relation sigma_xx = -rho0 c_L u, and
-  // u is half the impact velocity.
+  // stress and particle velocity obey the jump condition sigma_xx = -rho0 U u, and u is half
+  // the impact velocity.
   double sigma = 0, u = 0;
   int n = 0;
   const auto& q = sim.particles();
@@ -138,7 +167,7 @@ TEST(ElasticPrecursor, TravelsAtTheLongitudinalSoundSpeed) {
   sigma /= n;
   u /= n;
   EXPECT_NEAR(u, 0.5 * v, 0.03 * 0.5 * v);
-  EXPECT_NEAR(sigma, -rho0 * c_L * u, 0.02 * rho0 * c_L * u);
+  EXPECT_NEAR(sigma, -rho0 * U * u, 0.02 * rho0 * U * u);
 }
 
 }  // namespace

@@ -70,3 +70,22 @@ TEST(Kernel, LatticeSumIsNearOneAtTheReportsSpacing) {
     EXPECT_NEAR(s, 1.0, 7e-3) << "offset " << offset;
   }
 }
+
+// The 1D gradient's first moment on a lattice, by hand: at h = 2 dx the neighbours at 1, 2
+// and 3 dx give -2 dx sum k^2 dx^2 F(k dx) = 255/256 (with F = -10 C (2 - v)^3 / h^3,
+// C = 3/64), at 1.5 dx 80/81; against a direct sum of V_b (x_b - x_a) dW/dx_a over the
+// lattice at several spacings, which it must equal to round-off.
+TEST(Kernel, LatticeMomentIn1D) {
+  EXPECT_NEAR(lattice_moment_1d(2.0), 255.0 / 256.0, 1e-15);
+  EXPECT_NEAR(lattice_moment_1d(1.5), 80.0 / 81.0, 1e-15);
+  for (double q : {1.0, 1.3, 1.75, 2.0, 2.6, 4.0}) {
+    const double dx = 0.01, h = q * dx;
+    double m = 0;
+    for (int b = -20; b <= 20; ++b) {
+      if (b == 0) continue;
+      const double rab = -b * dx;  // x_a - x_b with a at 0
+      m -= dx * rab * rab * Wendland<1>::gradient_factor(std::abs(rab), h);
+    }
+    EXPECT_NEAR(lattice_moment_1d(q), m, 1e-14) << "q = " << q;
+  }
+}

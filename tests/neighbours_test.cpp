@@ -177,3 +177,38 @@ TEST(Rates, PairForcesAreAntisymmetric) {
 }
 
 }  // namespace
+
+// With the moment correction (SphParams::moment_correction) the continuity equation's
+// divergence of a linear velocity field v = k x on a uniform 1D lattice is exact, k, to
+// round-off; without it it is the lattice moment times k (255/256 at h = 2 dx). The
+// lattice's ends are left out (they see half a kernel).
+TEST(Rates, MomentCorrectionMakesTheDivergenceOfALinearFlowExact1D) {
+  const std::size_t n = 200;
+  const double dx = 0.005, k = 0.7;
+  ParticleSet<1> p;
+  p.resize(n);
+  p.n_real = n;
+  for (std::size_t a = 0; a < n; ++a) {
+    p.x[a][0] = (static_cast<double>(a) + 0.5) * dx;
+    p.v[a][0] = k * p.x[a][0];
+    p.rho[a] = 1.6;
+    p.m[a] = 1.6 * dx;
+    p.h[a] = 2.0 * dx;
+    p.e[a] = 1.0;
+    p.P[a] = 1.0;
+    p.c[a] = 1.0;
+  }
+  SphParams prm;
+  prm.materials.resize(1);
+  NeighbourSearch<1> s;
+  NeighbourList nl;
+  build_neighbours(p, s, nl);
+  for (bool corrected : {false, true}) {
+    prm.moment_correction = corrected;
+    Rates<1> r;
+    compute_rates(p, nl, prm, r);
+    const double expected = corrected ? -k : -k * 255.0 / 256.0;  // d ln rho / dt = -div v
+    for (std::size_t a = 10; a + 10 < n; ++a)
+      ASSERT_NEAR(r.dlnrho[a], expected, 1e-12) << "particle " << a << (corrected ? ", corrected" : "");
+  }
+}

@@ -270,6 +270,7 @@ RunConfig make_config(const deck::Deck& d) {
   c.sph.core.enabled = d.boolean("sph.contact_core") && s.dimension > 1;
   c.sph.skip_rest = d.boolean("sph.skip_rest");
   c.sph.own_work = d.string("sph.work_split") == "own";
+  c.sph.moment_correction = d.boolean("sph.moment_correction");
   c.cfl = d.number("sph.cfl");
 
   c.t_end = d.number("time.end_us");

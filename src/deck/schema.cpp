@@ -261,6 +261,10 @@ std::vector<KeySpec> make_schema() {
                      "update's equal split), or each its own pressure and stress work with "
                      "the viscous and contact work halved: for material released at a free "
                      "face that reaches c^2 < 0 (docs/physics.md)"));
+  s.push_back(boolean("sph.moment_correction", true,
+                      "1D: each pair's kernel gradient divided by its lattice moment at the "
+                      "particles' own spacing (0.996 at h = 2 dx), so that waves run at c "
+                      "(docs/physics.md); false: the report's kernel. No effect in 2D and 3D"));
   s.push_back(boolean("sph.skip_rest", true,
                       "skip the particles still at rest among neighbours at rest, whose rates "
                       "are exactly zero (the result is bitwise the same; false: compute all)"));
