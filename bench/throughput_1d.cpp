@@ -63,12 +63,16 @@ void BM_Materials(benchmark::State& st) {
 }
 BENCHMARK(BM_Materials)->Unit(benchmark::kMicrosecond);
 
+// Arg: sph.moment_correction off (0) or on (1, the default): what dividing out the lattice
+// moment costs the rates.
 void BM_Rates(benchmark::State& st) {
   auto s = make_setup(40);
-  for (auto _ : st) sph::compute_rates(s->p, s->work.neighbours, s->sim->params(), s->work.rates);
+  sph::SphParams prm = s->sim->params();
+  prm.moment_correction = st.range(0) != 0;
+  for (auto _ : st) sph::compute_rates(s->p, s->work.neighbours, prm, s->work.rates);
   st.SetItemsProcessed(st.iterations() * static_cast<long>(s->p.size()));
 }
-BENCHMARK(BM_Rates)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Rates)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -85,9 +85,9 @@ TEST_F(InertImpact, ShockSpeedMatchesTheHugoniot) {
 // Cullen-Dehnen switch keeps its own) obeys the divergence theorem: over the pellet's
 // particles of initial depth 0.03-0.25 mm, which hold the shock at 30 ns (about 0.12 mm
 // deep), the sum of V_a div v_a is the velocity jump between the window's ends, v(0.25) -
-// v(0.03), measured from the snapshot's velocities alone. 3 % of the jump: the SPH
-// gradient's lattice moment is 0.996 at h = 2 dx, and the ends' kernels reach 2 h past
-// them into smooth flow. Ahead of the shock the material is at rest (div v = 0).
+// v(0.03), measured from the snapshot's velocities alone. 3 % of the jump: the ends'
+// kernels reach 2 h past them into smooth flow (the lattice moment, 0.996 at h = 2 dx, is
+// divided out by sph.moment_correction). Ahead of the shock the material is at rest (div v = 0).
 TEST(InertImpactSnapshot, VelocityDivergenceIsTheContinuityEquations) {
   const std::string dir = test::fresh_dir("shock_test_div_v");
   const auto outcome = test::run_deck(test::kInertDeck,
