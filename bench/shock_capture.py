@@ -13,8 +13,11 @@ E_a, E_M, Delta_T are `ignis compare` (Eqs. 3.5-3.7, P_trig 0.5 GPa). The platea
 reads the 0.1 and 0.3 mm gauges over 25 ns from where they first reach 98 % of the
 impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.5)).
 The detonation study runs d = 50 um at 3.0 km/s into a 6.5 mm pellet (the reactive deck) at
-spacings 5 and 2.5 um with h = 2 and 1.5 dx and fits the front's trajectory (front.csv) over
-3-5.8 mm, well past the overdriven start. Runs go to bench/out/shock/, one at a time; tables
+spacings 10, 5, 2.5 and 1.25 um with h = 2 and 1.5 dx, with and without the viscosity of
+receding pairs in the products (dissipation.expansion), and fits the front's trajectory
+(front.csv) over 3-5.8 mm, well past the overdriven start; it also reads the pressure 0.1 and
+0.3 mm behind the pressure peak at 1.0 us (falling in the Taylor wave behind a CJ wave,
+flat on the uniform state behind a weak detonation). Runs go to bench/out/shock/, one at a time; tables
 print as Markdown. IGNIS_SET="key=value ..." adds settings to every run.
 """
 import csv
@@ -144,31 +147,49 @@ def plateau(resolutions):
         print(f"| {r} | {cells[0]} | {cells[1]} | {s['wall_s']:.2f} |", flush=True)
 
 
+def behind_the_front(out):
+    """The pressure 0.1 and 0.3 mm behind the pressure peak in the last snapshot: falling in
+    the Taylor wave behind a CJ detonation, flat on the uniform state of a weak one."""
+    import glob
+    import h5py
+    import numpy as np
+    with h5py.File(sorted(glob.glob(os.path.join(out, "snapshots", "*.h5")))[-1]) as h:
+        x, P = h["position"][:, 0], h["pressure"][:]
+    o = np.argsort(x)
+    x, P = x[o], P[o]
+    peak = x[np.argmax(P)]
+    return [P[int(np.searchsorted(x, peak - d))] for d in (0.1, 0.3)]
+
+
 def detonation():
     deck = os.path.join(ROOT, "examples", "1d", "flyer_reactive.toml")
-    print("| spacing (um) | h / dx | D (mm/us) | D_CJ (mm/us) | D / D_CJ - 1 | wall (s) |")
-    print("|---|---|---|---|---|---|")
-    for r, spacing in ((10, 5), (20, 2.5)):
+    print("| spacing (um) | h / dx | dissipation.expansion | D (mm/us) | D / D_CJ - 1 | "
+          "P 0.1 / 0.3 mm behind the peak (GPa) | wall (s) |")
+    print("|---|---|---|---|---|---|---|")
+    for r, spacing in ((5, 10), (10, 5), (20, 2.5), (40, 1.25)):
         for eta in (2.0, 1.5):
-            out = os.path.join(OUT, f"det_r{r}_h{eta}")
-            args = [IGNIS, "run", "--overwrite", deck, "--out", out, "--set", "output.snapshots=false",
-                    "--set", "flyer.velocity_km_s=3.0", "--set", f"resolution.d_over_dx={r}",
-                    "--set", "pellet.length_mm=6.5", "--set", "time.end_us=1.0",
-                    "--set", "gauges.positions_mm=[0.5]", "--set", f"resolution.h_over_dx={eta}",
-                    "--set", "threads=1"]
-            for extra in EXTRA:
-                args += ["--set", extra]
-            subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            f = columns(os.path.join(out, "front.csv"))
-            pts = [(t, x) for t, x in zip(f["t_us"], f["depth_mm"]) if 3.0 <= x <= 5.8]
-            mt = sum(p[0] for p in pts) / len(pts)
-            mx = sum(p[1] for p in pts) / len(pts)
-            D = sum((p[0] - mt) * (p[1] - mx) for p in pts) / sum((p[0] - mt) ** 2 for p in pts)
-            with open(os.path.join(out, "summary.json")) as fh:
-                s = json.load(fh)
-            D_CJ = s["reaction"]["D_CJ_mm_us"]
-            print(f"| {spacing} | {eta} | {D:.4f} | {D_CJ:.4f} | {100 * (D / D_CJ - 1):+.2f} % | "
-                  f"{s['wall_s']:.1f} |", flush=True)
+            for expansion in ("none", "products"):
+                out = os.path.join(OUT, f"det_r{r}_h{eta}_{expansion}")
+                args = [IGNIS, "run", "--overwrite", deck, "--out", out,
+                        "--set", "output.snapshot_interval_us=1.0",
+                        "--set", "flyer.velocity_km_s=3.0", "--set", f"resolution.d_over_dx={r}",
+                        "--set", "pellet.length_mm=6.5", "--set", "time.end_us=1.0",
+                        "--set", "gauges.positions_mm=[0.5]", "--set", f"resolution.h_over_dx={eta}",
+                        "--set", f"dissipation.expansion={expansion}", "--set", "threads=1"]
+                for extra in EXTRA:
+                    args += ["--set", extra]
+                subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                f = columns(os.path.join(out, "front.csv"))
+                pts = [(t, x) for t, x in zip(f["t_us"], f["depth_mm"]) if 3.0 <= x <= 5.8]
+                mt = sum(p[0] for p in pts) / len(pts)
+                mx = sum(p[1] for p in pts) / len(pts)
+                D = sum((p[0] - mt) * (p[1] - mx) for p in pts) / sum((p[0] - mt) ** 2 for p in pts)
+                with open(os.path.join(out, "summary.json")) as fh:
+                    s = json.load(fh)
+                D_CJ = s["reaction"]["D_CJ_mm_us"]
+                P1, P3 = behind_the_front(out)
+                print(f"| {spacing} | {eta} | {expansion} | {D:.4f} | {100 * (D / D_CJ - 1):+.2f} % | "
+                      f"{P1:.2f} / {P3:.2f} | {s['wall_s']:.1f} |", flush=True)
 
 
 if __name__ == "__main__":

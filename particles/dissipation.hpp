@@ -5,6 +5,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace ignis::sph {
 
@@ -37,6 +38,17 @@ struct DissipationParams {
   // pair's midpoint, limited by van Leer's limiter on the ratio of their gradients: it
   // vanishes in a smooth (linear) flow and is the whole jump at a shock.
   bool reconstruct = false;
+  // Where receding pairs get dissipation too (expansion_viscosity). Monaghan's viscosity acts
+  // on approaching pairs alone; behind a detonation that leaves the sonic point without
+  // dissipation, and the discrete wave jumps across it, from the strong to the weak point of
+  // its Rayleigh line, and runs overdriven (docs/physics.md, "The detonation's sonic point").
+  // products: pairs both of whose particles have burnt to expansion_F, where the sonic point
+  // lies and the burn no longer sets the wave's strength (measured: F > 0.999 leaves +0.9 %
+  // at 5 um, 0.9 -0.12 %; from F > 0 it also slows the release that quenches a sub-critical
+  // burn).
+  enum class Expansion { none, products, all };
+  Expansion expansion = Expansion::none;
+  double expansion_F = 0.9;
 };
 
 // Pi_ab of Eq. 2.27 with beta_ab = beta_ratio alpha_ab (the report's 2); vdotr = v_ab . r_ab.
@@ -45,6 +57,26 @@ inline double viscosity(double alpha_ab, double beta_ratio, double c_ab, double 
   if (vdotr >= 0.0) return 0.0;
   const double mu = h_ab * vdotr / (r2 + eps * eps * h_ab * h_ab);
   return (beta_ratio * alpha_ab * mu - alpha_ab * c_ab) * mu * inv_rho_ab;
+}
+
+// The linear dissipation of a receding pair (v_ab . r_ab > 0): the acoustic Riemann solver's
+// p* = (P_a + P_b) / 2 - rho c (v_ab . r_ab / r) / 2 read as a pair pressure, which is the
+// linear part of Monaghan's (1997) signal-velocity viscosity taken with either sign, so
+// Pi = -alpha c_ab (v_ab . r_ab / r) / rho_ab: negative, the pair pulls against its
+// separation and the work heats both particles. Its rate, alpha c / r, is within the
+// Courant limit the step already keeps (approaches keep Monaghan & Gingold's viscosity).
+inline double expansion_viscosity(double alpha_ab, double c_ab, double inv_rho_ab,
+                                  double vdotr, double inv_dist) {
+  return -alpha_ab * c_ab * vdotr * inv_dist * inv_rho_ab;
+}
+
+// Whether a receding pair gets expansion_viscosity: everywhere (all), or where both particles
+// have burnt to F_min (products; `F` empty: no reaction in the scene).
+inline bool dissipates_expansion(DissipationParams::Expansion where, double F_min,
+                                 const double* F, std::size_t a, std::size_t b) {
+  using E = DissipationParams::Expansion;
+  if (where == E::all) return true;
+  return where == E::products && F && F[a] >= F_min && F[b] >= F_min;
 }
 
 // u_sig of Eq. 2.34.

@@ -150,6 +150,9 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
   const double inv_W_ref = T.tensile ? pair::tensile_reference<D>(prm.tensile.h_over_dx) : 0.0;
   const bool own_work = prm.own_work;
   const bool moment = D == 1 && prm.moment_correction;
+  const auto expansion = prm.dissipation.expansion;
+  const double expansion_F = prm.dissipation.expansion_F;
+  const double* F_burn = p.F.empty() ? nullptr : p.F.data();
 
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
@@ -190,7 +193,9 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
             vab, rab, r.grad_v[a], r.grad_v[b],
             dist / (0.5 * (r.local_spacing[a] + r.local_spacing[b])));
       const double alpha_ab = 0.5 * (p.alpha[a] + p.alpha[b]);
-      const double Pi = viscosity(alpha_ab, beta_ratio, c_ab, inv_rho_ab, h_ab, vdotr_visc, r2, eps);
+      double Pi = viscosity(alpha_ab, beta_ratio, c_ab, inv_rho_ab, h_ab, vdotr_visc, r2, eps);
+      if (coupled && vdotr_visc > 0.0 && dissipates_expansion(expansion, expansion_F, F_burn, a, b))
+        Pi = expansion_viscosity(alpha_ab, c_ab, inv_rho_ab, vdotr_visc, inv_dist);
       Vec<D> g = pair::pressure_force<D>(r.P_over_rho2[a], r.P_over_rho2[b], Pi, F, rab, coupled);
       Vec<D> shift = Vec<D>::Zero();  // the own split's (SphParams::own_work)
       if (own_work) shift = pair::own_pressure_shift<D>(r.P_over_rho2[a], r.P_over_rho2[b], F, rab, coupled);

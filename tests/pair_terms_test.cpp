@@ -209,6 +209,43 @@ TEST(PairTerms, ViscosityDampsApproachAndHeats) {
   EXPECT_GT(approaching, 50);
 }
 
+// The expansion term (DissipationParams::expansion): by hand, Pi = -alpha c (v.r / r) / rho;
+// on random receding pairs it is negative, symmetric, slows the parting and heats both
+// particles, as the approach's viscosity does.
+TEST(PairTerms, ExpansionViscosityDampsPartingAndHeats) {
+  // alpha = 0.5, c = 3, rho_ab = 4, v.r = 0.5, r = 0.5: Pi = -0.5 * 3 * 1 / 4 = -3/8.
+  EXPECT_DOUBLE_EQ(expansion_viscosity(0.5, 3.0, 0.25, 0.5, 2.0), -0.375);
+  std::mt19937 rng(17);
+  int receding = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Particle<3> a = random_particle<3>(rng), b = random_particle<3>(rng);
+    const PairValues<3> ab = pair_values(a, b), ba = pair_values(b, a);
+    if (!(ab.vdotr > 0) || !(ab.F < 0)) continue;
+    ++receding;
+    const double Pi = expansion_viscosity(ab.alpha_ab, ab.c_ab, ab.inv_rho_ab, ab.vdotr, ab.inv_dist);
+    EXPECT_LT(Pi, 0.0);
+    EXPECT_EQ(Pi, expansion_viscosity(ba.alpha_ab, ba.c_ab, ba.inv_rho_ab, ba.vdotr, ba.inv_dist));
+    const Vec<3> g = pair::pressure_force<3>(0.0, 0.0, Pi, ab.F, ab.rab, true);
+    EXPECT_LT(ab.vab.dot(g), 0.0);
+    EXPECT_GT(pair::work_rate<3>(b.m, ab.vab, g), 0.0);
+    EXPECT_GT(pair::work_rate<3>(a.m, -ab.vab, -g), 0.0);
+  }
+  EXPECT_GT(receding, 50);
+}
+
+TEST(PairTerms, ExpansionViscosityWhereItIsAsked) {
+  using E = DissipationParams::Expansion;
+  const double F[] = {0.0, 0.95, 0.9, 1.0, 0.89};
+  EXPECT_FALSE(dissipates_expansion(E::none, 0.9, F, 1, 3));
+  EXPECT_TRUE(dissipates_expansion(E::all, 0.9, F, 0, 4));
+  EXPECT_TRUE(dissipates_expansion(E::all, 0.9, nullptr, 0, 1));
+  EXPECT_TRUE(dissipates_expansion(E::products, 0.9, F, 1, 3));   // both burnt
+  EXPECT_TRUE(dissipates_expansion(E::products, 0.9, F, 2, 3));   // at F_min
+  EXPECT_FALSE(dissipates_expansion(E::products, 0.9, F, 3, 4));  // one still burning
+  EXPECT_FALSE(dissipates_expansion(E::products, 0.9, F, 0, 3));  // one unburnt
+  EXPECT_FALSE(dissipates_expansion(E::products, 0.9, nullptr, 0, 1));  // no reaction
+}
+
 // F (S_a + S_b) . r_ab: S_a + S_b = [[1, 2], [2, -1]], times (1, 1) = (3, 1), times F = -2.
 TEST(PairTerms, StrengthForceByHand) {
   Tensor<2> Sa, Sb;

@@ -195,8 +195,8 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   // (where u + c falls to the measured D behind the spike: the CJ condition) must match the
   // CJ state of the products' JWL from ignis' own solver to 1 %. Measured at d/dx = 60:
   // D -0.03 %, P +0.81 % (d/dx = 40: D +0.24 %, P +1.2 %; d/dx = 80: D -0.10 %, P +0.93 %);
-  // at d/dx = 20 D is 1.8 % fast (burning inside the smeared shock: a numerical weak
-  // detonation), so the test runs at 60.
+  // at d/dx = 20 D is 1.8 % fast (an expansion shock from the strong to the weak point
+  // behind the reaction zone; the next test), so the test runs at 60.
   const std::string dir = test::fresh_dir("cj");
   const auto out = test::run_deck(kReactiveDeck,
                                   {"resolution.d_over_dx=60", "flyer.thickness_um=100",
@@ -225,6 +225,35 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   const double w = (D - lo) / (hi - lo);
   const double P_sonic = P[k] + w * (P[k + 1] - P[k]);
   EXPECT_NEAR(P_sonic, cj.P, 0.01 * cj.P) << "CJ P = " << cj.P;
+}
+
+TEST(Reaction, DissipationInExpansionHoldsACoarseDetonationAtTheCjSpeed) {
+  // At 5 um spacing (d = 50 um, d/dx = 10) the report's viscosity, on approaching pairs
+  // only, lets the products behind the reaction zone jump from the strong point of the
+  // wave's Rayleigh line straight to its weak, supersonic point: an expansion shock across
+  // the sonic point, which no dissipation opposes, and the detonation runs 1.7 % fast
+  // (docs/physics.md, "The detonation's sonic point"). With the expansion term in the
+  // products a Taylor wave follows a CJ detonation. Its speed, timed between Lagrangian
+  // gauges at 10 GPa over 3.0-5.8 mm (measured -0.12 %; the front fit of
+  // bench/shock_capture.py detonation also -0.12 %), must be within 0.5 % of D_CJ, issue 10's
+  // target at this spacing; without the term the same run gives +1.7 % and fails.
+  const std::string dir = test::fresh_dir("cj_coarse");
+  const auto out = test::run_deck(kReactiveDeck,
+                                  {"resolution.d_over_dx=10", "flyer.velocity_km_s=3.0",
+                                   "pellet.length_mm=6.5", "time.end_us=1.0",
+                                   "gauges.positions_mm=[3.0, 5.8]", "gauges.interval_ns=0.05",
+                                   "dissipation.expansion=products"},
+                                  dir);
+  ASSERT_EQ(out.exit_code, 0) << out.exit;
+  const double D_CJ = summary_of(dir).at("reaction").at("D_CJ_mm_us").number();
+  const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
+  const double t1 = diagnostics::arrival_time(table.t, table.P[0], 10.0);
+  const double t2 = diagnostics::arrival_time(table.t, table.P[1], 10.0);
+  ASSERT_GT(t1, 0.0);
+  ASSERT_GT(t2, t1);
+  const double D = 2.8 / (t2 - t1);
+  std::printf("coarse detonation: D / D_CJ - 1 = %+.3f %%\n", 100 * (D / D_CJ - 1));
+  EXPECT_NEAR(D, D_CJ, 0.005 * D_CJ);
 }
 
 TEST(Reaction, F0maxPresetsFollowTheFlyerThickness) {

@@ -248,6 +248,10 @@ RunConfig make_config(const deck::Deck& d) {
                                 : sph::Switch::cullen_dehnen;
   dis.conduction = d.number("dissipation.conduction");
   dis.reconstruct = d.string("dissipation.reconstruction") == "van_leer";
+  const std::string expansion = d.string("dissipation.expansion");
+  dis.expansion = expansion == "products" ? sph::DissipationParams::Expansion::products
+                  : expansion == "all"   ? sph::DissipationParams::Expansion::all
+                                         : sph::DissipationParams::Expansion::none;
   dis.A = dis.A_u = d.number("dissipation.amplitude");
   dis.alpha_min = d.number("dissipation.alpha_min");
   dis.alpha_max = d.number("dissipation.alpha_max");

@@ -232,6 +232,11 @@ std::vector<KeySpec> make_schema() {
   s.push_back(choice("dissipation.reconstruction", "none", {"none", "van_leer"},
                      "the viscosity's velocity jump: the particles' own, or their "
                      "reconstructions at the pair's midpoint, van Leer-limited (Rosswog 2020)"));
+  s.push_back(choice("dissipation.expansion", "none", {"none", "products", "all"},
+                     "receding pairs: no viscosity (Monaghan's, the report's), or the linear "
+                     "term of the acoustic Riemann solver, alpha c (v_ab . r_ab / r), where "
+                     "both particles have burnt to F >= 0.9 (products: a detonation then "
+                     "runs at D_CJ, docs/physics.md) or everywhere (all)"));
   s.push_back(num("dissipation.conduction", 0.0, 0, 10,
                   "static and cullen_dehnen modes: the artificial conductivity lambda, fixed "
                   "(the report's SAD: lambda = alpha)"));
