@@ -188,6 +188,17 @@ TEST(Reaction, CoarseRunDetonatesAboveAndFailsBelowABracket) {
   EXPECT_TRUE(detonates(2.5));
 }
 
+// The detonation's speed between the run's two gauges, `apart` mm apart: the times at which
+// each first reaches 10 GPa (below the spike, above anything ahead of the wave).
+double speed_between_gauges(const std::string& dir, double apart) {
+  const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
+  const double t1 = diagnostics::arrival_time(table.t, table.P[0], 10.0);
+  const double t2 = diagnostics::arrival_time(table.t, table.P[1], 10.0);
+  EXPECT_GT(t1, 0.0);
+  EXPECT_GT(t2, t1);
+  return apart / (t2 - t1);
+}
+
 TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   // A 100 um flyer at 2.5 km/s detonates within 0.25 mm; by 1.5-2.5 mm the wave is a
   // steady, unsupported detonation. Its front speed, timed between Lagrangian gauges at
@@ -195,8 +206,9 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   // (where u + c falls to the measured D behind the spike: the CJ condition) must match the
   // CJ state of the products' JWL from ignis' own solver to 1 %. Measured at d/dx = 60:
   // D -0.03 %, P +0.81 % (d/dx = 40: D +0.24 %, P +1.2 %; d/dx = 80: D -0.10 %, P +0.93 %);
-  // at d/dx = 20 D is 1.8 % fast (an expansion shock from the strong to the weak point
-  // behind the reaction zone; the next test), so the test runs at 60.
+  // with the report's viscosity (dissipation.expansion = none) D was 1.8 % fast at d/dx = 20
+  // (an expansion shock from the strong to the weak point behind the reaction zone; the
+  // next test), so the test runs at 60.
   const std::string dir = test::fresh_dir("cj");
   const auto out = test::run_deck(kReactiveDeck,
                                   {"resolution.d_over_dx=60", "flyer.thickness_um=100",
@@ -208,10 +220,7 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   const auto hns = materials::hns4(materials::EnergyForm::standard,
                                    materials::LowDensityCorrection::power);
   const auto cj = materials::chapman_jouguet(hns, materials::energy_at_pressure(hns.unreacted, 1.6, 0.0));
-  const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
-  const double t1 = diagnostics::arrival_time(table.t, table.P[0], 10.0);
-  const double t2 = diagnostics::arrival_time(table.t, table.P[1], 10.0);
-  const double D = 1.0 / (t2 - t1);
+  const double D = speed_between_gauges(dir, 1.0);
   EXPECT_NEAR(D, cj.D, 0.01 * cj.D) << "CJ D = " << cj.D;
 
   // The last snapshot (t = 0.4 us): walk back from the pressure spike to the sonic point.
@@ -246,12 +255,7 @@ TEST(Reaction, DissipationInExpansionHoldsACoarseDetonationAtTheCjSpeed) {
                                   dir);
   ASSERT_EQ(out.exit_code, 0) << out.exit;
   const double D_CJ = summary_of(dir).at("reaction").at("D_CJ_mm_us").number();
-  const auto table = diagnostics::read_gauges_csv(dir + "/gauges.csv");
-  const double t1 = diagnostics::arrival_time(table.t, table.P[0], 10.0);
-  const double t2 = diagnostics::arrival_time(table.t, table.P[1], 10.0);
-  ASSERT_GT(t1, 0.0);
-  ASSERT_GT(t2, t1);
-  const double D = 2.8 / (t2 - t1);
+  const double D = speed_between_gauges(dir, 2.8);
   std::printf("coarse detonation: D / D_CJ - 1 = %+.3f %%\n", 100 * (D / D_CJ - 1));
   EXPECT_NEAR(D, D_CJ, 0.005 * D_CJ);
 }

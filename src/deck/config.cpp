@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "src/materials/strength.hpp"
@@ -235,7 +236,8 @@ RunConfig make_config(const deck::Deck& d) {
                                                              : DetonationRule::first_burnt;
   rx.front.P_front = d.number("reaction.front_P_GPa");
   rx.front.speed_fraction = d.number("reaction.front_speed_fraction");
-  rx.front.window = d.number("reaction.front_window_mm");
+  rx.front.window = std::max(d.number("reaction.front_window_mm"),
+                             d.number("reaction.front_window_spacings") * s.dx);
   rx.front.sustain = d.number("reaction.front_sustain_mm");
   if (d.has("reaction.front_pressure_fraction"))
     rx.front.pressure_fraction = d.number("reaction.front_pressure_fraction");

@@ -216,6 +216,10 @@ std::vector<KeySpec> make_schema() {
                   "front rule: the fraction of D_CJ the front must run at", true));
   s.push_back(num("reaction.front_window_mm", 0.05, 0, 1e3,
                   "front rule: the depth over which the front's speed is taken (mm)", true));
+  s.push_back(num("reaction.front_window_spacings", 20.0, 0, 1e4,
+                  "front rule: the window is at least this many particle spacings (a coarse "
+                  "detonation's speed pulsates with a period of about 12; docs/physics.md); 0: "
+                  "front_window_mm alone"));
   s.push_back(num("reaction.front_sustain_mm", 0.1, 0, 1e3,
                   "front rule: the depth over which the speed must hold (mm)", true));
   s.push_back({"reaction.front_pressure_fraction", Type::number, std::nullopt, false, 0, 10, true, {},
@@ -232,7 +236,7 @@ std::vector<KeySpec> make_schema() {
   s.push_back(choice("dissipation.reconstruction", "none", {"none", "van_leer"},
                      "the viscosity's velocity jump: the particles' own, or their "
                      "reconstructions at the pair's midpoint, van Leer-limited (Rosswog 2020)"));
-  s.push_back(choice("dissipation.expansion", "none", {"none", "products", "all"},
+  s.push_back(choice("dissipation.expansion", "products", {"none", "products", "all"},
                      "receding pairs: no viscosity (Monaghan's, the report's), or the linear "
                      "term of the acoustic Riemann solver, alpha c (v_ab . r_ab / r), where "
                      "both particles have burnt to F >= 0.9 (products: a detonation then "
