@@ -274,6 +274,22 @@ TEST(Reaction, F0maxPresetsFollowTheFlyerThickness) {
   EXPECT_DOUBLE_EQ(F0max(25, {"reaction.F0max=0.12"}), 0.12);  // explicit value wins
 }
 
+// The front rule's window is the longer of front_window_mm and front_window_spacings
+// spacings: 20 x 10 um = 0.2 mm for 200 um at d/dx = 20, the 0.05 mm floor at d/dx = 80
+// (2.5 um), and front_window_mm alone with 0 spacings.
+TEST(Reaction, FrontWindowFollowsTheSpacing) {
+  auto window = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> sets = {"flyer.thickness_um=200"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    return make_config(deck::Deck::parse(kReactiveDeck, "deck", sets)).reaction.front.window;
+  };
+  EXPECT_DOUBLE_EQ(window({"resolution.d_over_dx=20"}), 0.2);
+  EXPECT_DOUBLE_EQ(window({"resolution.d_over_dx=80"}), 0.05);
+  EXPECT_DOUBLE_EQ(window({"resolution.d_over_dx=160"}), 0.05);
+  EXPECT_DOUBLE_EQ(window({"resolution.d_over_dx=20", "reaction.front_window_spacings=0"}), 0.05);
+  EXPECT_DOUBLE_EQ(window({"resolution.d_over_dx=20", "reaction.front_window_mm=0.3"}), 0.3);
+}
+
 TEST(Reaction, InertRunConstructsNoReaction) {
   const std::string dir = test::fresh_dir("inert_no_reaction");
   const auto out = test::run_deck(test::kInertDeck, {"resolution.d_over_dx=10", "time.end_us=0.05"}, dir);
