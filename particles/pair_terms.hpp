@@ -132,9 +132,14 @@ inline double density_rate(double volume_b, double vdotr, double F) {
 // beta at alpha = 1) raised to the pair's beta where that is larger: the quadratic viscosity
 // beta rho mu^2 stiffens an approach as beta |v_ab . r_ab / r| does, and at beta = 4 the
 // report's 2 let a 25 um flyer at 4.5 km/s (d/dx = 20, h = 2 dx) blow up at impact (c^2 < 0
-// in its 12th step; fine at half the CFL number).
-inline double signal_speed(double c_ab, double vdotr, double inv_dist, double beta_ab = 2.0) {
-  return c_ab - std::max(2.0, beta_ab) * vdotr * inv_dist;
+// in its 12th step; fine at half the CFL number). c_ab is likewise raised to alpha_ab c_ab
+// where alpha_ab > 1 (Phantom's alpha c + beta |v . r|): the linear viscosity is a diffusion
+// whose explicit step needs alpha c dt / h below about 0.4 (measured: at the CFL number 0.3
+// alpha = 1.25 is within 0.3 % of the step-converged gauges, 1.5 is 3 % off; at alpha = 2
+// the CFL number 0.2 is converged and 0.25 is 3 % off; bench/RESULTS.md).
+inline double signal_speed(double c_ab, double vdotr, double inv_dist, double beta_ab = 2.0,
+                           double alpha_ab = 1.0) {
+  return std::max(1.0, alpha_ab) * c_ab - std::max(2.0, beta_ab) * vdotr * inv_dist;
 }
 
 // The pair's artificial conduction into a (Eqs. 2.33-2.34, one material), with m_b / rho_ab

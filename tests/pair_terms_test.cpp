@@ -384,6 +384,9 @@ void density_and_signal_are_symmetric() {
   }
   EXPECT_EQ(pair::density_rate(2.0, -3.0, -0.5), 3.0);
   EXPECT_EQ(pair::signal_speed(1.0, -3.0, 0.5), 4.0);
+  // beta 4, alpha 1.5: 1.5 c + 4 |v.r| / r = 1.5 + 6; an alpha below 1 leaves c as it is.
+  EXPECT_EQ(pair::signal_speed(1.0, -3.0, 0.5, 4.0, 1.5), 7.5);
+  EXPECT_EQ(pair::signal_speed(1.0, -3.0, 0.5, 4.0, 0.5), 7.0);
 }
 
 TEST(PairTerms, DensityAndSignalSpeedAreSymmetric) {

@@ -119,6 +119,28 @@ TEST(Run, TimeStepCollapseStopsTheRun) {
   EXPECT_TRUE(fs::exists(dir + "/snapshots/0001.h5"));
 }
 
+// A static alpha above 1 shortens the step (pair::signal_speed): the linear viscosity is a
+// diffusion, and at the CFL number 0.3 with the sound speed alone alpha = 1.5 (h = 2 dx) put the 0.2 mm
+// peak 3 % under the step-converged one (5.231 against 5.390 GPa; 5.386 at 0.25, 5.390 at
+// 0.15). With the step scaled by alpha the default CFL number's gauges are within 0.5 % of
+// half of it: measured 0.04 % at 0.1 and 0.2 mm and 0.36 % at 0.02 mm, where the impact's
+// first steps leave their error (alpha = 1: 0.23 % there, 0.24 % at 0.2 mm).
+TEST(Run, ViscousStepKeepsAStrongViscosityConverged) {
+  const std::vector<std::string> sets = {"resolution.d_over_dx=40", "time.end_us=0.15",
+                                         "output.snapshots=false", "dissipation.alpha=1.5"};
+  auto half = sets;
+  half.push_back("sph.cfl=0.15");
+  const std::string a = test::fresh_dir("viscous_step_half"), b = test::fresh_dir("viscous_step");
+  ASSERT_EQ(test::run_deck(test::kInertDeck, half, a).exit_code, 0);
+  ASSERT_EQ(test::run_deck(test::kInertDeck, sets, b).exit_code, 0);
+  const auto ref = diagnostics::read_run_gauges(a), run = diagnostics::read_run_gauges(b);
+  for (std::size_t g = 0; g < ref.names.size(); ++g) {
+    const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
+    const double p_run = *std::max_element(run.P[g].begin(), run.P[g].end());
+    EXPECT_NEAR(p_run, p_ref, 0.005 * p_ref) << ref.names[g];
+  }
+}
+
 TEST(Run, InterfaceOpensUnderTensionUnlessBonded) {
   // Kapton's shock impedance (1.414 x 4.33) is below HNS-IV's (1.6 x 4.06): the flyer
   // rebounds. A contact that carries no tension lets it go: the gap grows past the kernel's
