@@ -5,19 +5,26 @@
   bench/shock_capture.py schemes [RES]       # the same for each dissipation scheme at one d/dx
   bench/shock_capture.py plateau [RES...]    # d = 200 um at 1.5 km/s: the plateau's flatness
   bench/shock_capture.py detonation          # a steady detonation's speed against D_CJ
+  bench/shock_capture.py overshoot [H...]    # the steady front's overshoot against alpha and strength
 
 Gauges every 0.05 ns (and their per-interval maxima); the reference is tools/lagrangian_1d.py
 at 800 cells per flyer thickness sampled every 0.02 ns (written to bench/out/ once, 40 s).
 Peaks are each gauge's largest pressure (gauges_max.csv), arrivals the 0.5 GPa crossing;
 E_a, E_M, Delta_T are `ignis compare` (Eqs. 3.5-3.7, P_trig 0.5 GPa). The plateau study
 reads the 0.1 and 0.3 mm gauges over 25 ns from where they first reach 98 % of the
-impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.5)).
+impedance-match pressure (4.044 GPa, tools/lagrangian_1d.py's impedance_match(1.5)): the
+largest pressure there, and the smallest after it (the undershoot that follows an overshoot;
+a monotone rise has none).
 The detonation study runs d = 50 um at 3.0 km/s into a 6.5 mm pellet (the reactive deck) at
 spacings 10, 5, 2.5 and 1.25 um with h = 2 and 1.5 dx, with and without the viscosity of
 receding pairs in the products (dissipation.expansion), and fits the front's trajectory
 (front.csv) over 3-5.8 mm, well past the overdriven start; it also reads the pressure 0.1 and
 0.3 mm behind the pressure peak at 1.0 us (falling in the Taylor wave behind a CJ wave,
-flat on the uniform state behind a weak detonation). Runs go to bench/out/shock/, one at a time; tables
+flat on the uniform state behind a weak detonation). The overshoot study reads the particles themselves: a 200 um flyer at 1.0-4.0 km/s (2.4-17
+GPa in the pellet), d/dx = 80, static alpha 1-1.75, at 0.06 us; the plateau is the median
+pressure 25-55 particles behind the front's half-pressure point, the overshoot the largest
+and the undershoot the smallest pressure after it within 25 particles. Runs go to
+bench/out/shock/, one at a time; tables
 print as Markdown. IGNIS_SET="key=value ..." adds settings to every run.
 """
 import csv
@@ -131,7 +138,7 @@ def schemes(r):
 
 def plateau(resolutions):
     P0 = 4.0443
-    print("| d/dx | 0.1 mm: max / min over 25 ns | 0.3 mm: max / min | wall (s) |")
+    print("| d/dx | 0.1 mm: max / min after it, over 25 ns | 0.3 mm: max / min after it | wall (s) |")
     print("|---|---|---|---|")
     for r in resolutions:
         out, s = run(f"plateau_r{r}", [f"resolution.d_over_dx={r}", "flyer.thickness_um=200",
@@ -143,7 +150,8 @@ def plateau(resolutions):
             t, P = g["t_us"], g[key]
             k0 = next(k for k in range(len(P)) if P[k] > 0.98 * P0)
             seg = [P[k] for k in range(k0, len(P)) if t[k] < t[k0] + 0.025]
-            cells.append(f"{100 * (max(seg) / P0 - 1):+.1f} % / {100 * (min(seg) / P0 - 1):+.1f} %")
+            top = seg.index(max(seg))
+            cells.append(f"{100 * (max(seg) / P0 - 1):+.1f} % / {100 * (min(seg[top:]) / P0 - 1):+.1f} %")
         print(f"| {r} | {cells[0]} | {cells[1]} | {s['wall_s']:.2f} |", flush=True)
 
 
@@ -192,9 +200,54 @@ def detonation():
                       f"{P1:.2f} / {P3:.2f} | {s['wall_s']:.1f} |", flush=True)
 
 
+def front_profile(out):
+    """The steady front in the last snapshot, in the pellet's particles: the plateau (median
+    pressure 25-55 particles behind the front's half-pressure point), the largest pressure
+    within 25 particles behind that point and the smallest between the two, over the plateau."""
+    import glob
+    import h5py
+    import numpy as np
+    with h5py.File(sorted(glob.glob(os.path.join(out, "snapshots", "*.h5")))[-1]) as h:
+        x, P, mat = h["position"][:, 0], h["pressure"][:], h["material"][:]
+    pellet = mat == mat.max()
+    x, P = x[pellet], P[pellet]
+    o = np.argsort(x)
+    P = P[o]
+    i = int(np.where(P > 0.5 * P.max())[0].max())
+    plateau = float(np.median(P[i - 55:i - 25]))
+    seg = P[i - 25:i + 1]
+    k = int(np.argmax(seg))
+    under = float(seg[:k].min()) if k > 0 else plateau
+    return plateau, seg.max() / plateau - 1, under / plateau - 1
+
+
+def overshoot(h_over_dx):
+    alphas = (1.0, 1.25, 1.5, 1.75)
+    for eta in h_over_dx:
+        print(f"\nh = {eta} dx; each cell: overshoot / undershoot of the plateau\n")
+        print("| v_f (km/s) | plateau (GPa) | " + " | ".join(f"alpha {a}" for a in alphas) + " |")
+        print("|---|---|" + "---|" * len(alphas))
+        for v in (1.0, 1.5, 2.2, 3.0, 4.0):
+            cells, P0 = [], None
+            for a in alphas:
+                out = os.path.join(OUT, f"overshoot_h{eta}_v{v}_a{a}")
+                args = [IGNIS, "run", "--overwrite", DECK, "--out", out, "--set", "threads=1",
+                        "--set", "resolution.d_over_dx=80", "--set", "flyer.thickness_um=200",
+                        "--set", f"flyer.velocity_km_s={v}", "--set", "time.end_us=0.06",
+                        "--set", "output.snapshot_interval_us=0.06",
+                        "--set", f"dissipation.alpha={a}", "--set", f"resolution.h_over_dx={eta}"]
+                for extra in EXTRA:
+                    args += ["--set", extra]
+                subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                plateau, over, under = front_profile(out)
+                P0 = P0 or plateau
+                cells.append(f"{100 * over:+.1f} / {100 * under:+.1f} %")
+            print(f"| {v} | {P0:.2f} | " + " | ".join(cells) + " |", flush=True)
+
+
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "front"
-    args = [int(a) for a in sys.argv[2:]]
+    args = [int(a) for a in sys.argv[2:]] if what != "overshoot" else []
     os.makedirs(OUT, exist_ok=True)
     if what == "front":
         front(args or [20, 40, 80, 160])
@@ -204,5 +257,7 @@ if __name__ == "__main__":
         plateau(args or [20, 40, 80, 160])
     elif what == "detonation":
         detonation()
+    elif what == "overshoot":
+        overshoot([float(a) for a in sys.argv[2:]] or [1.5, 2.0])
     else:
         sys.exit(__doc__)
