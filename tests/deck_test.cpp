@@ -109,11 +109,10 @@ TEST(Deck, GoodDeckFillsDefaults) {
   const Deck d = Deck::parse(kGood, "deck.toml");
   EXPECT_DOUBLE_EQ(d.number("flyer.thickness_um"), 50.0);
   EXPECT_EQ(d.string("dissipation.mode"), "static");
-  EXPECT_FALSE(d.has("resolution.h_over_dx"));  // unset: by dimension
   EXPECT_EQ(d.numbers("gauges.positions_mm").size(), 5u);
   const auto c = ignis::make_config(d);
   EXPECT_DOUBLE_EQ(c.scene.thickness, 0.05);      // um -> mm
-  EXPECT_DOUBLE_EQ(c.scene.h_over_dx, 2.0);       // 1D (config.cpp, default_h_over_dx)
+  EXPECT_DOUBLE_EQ(c.scene.h_over_dx, 1.5);
   EXPECT_DOUBLE_EQ(c.scene.dx, 0.005);
   EXPECT_DOUBLE_EQ(c.gauge_interval, 0.05e-3);    // ns -> us
 }

@@ -117,11 +117,13 @@ TEST(MovingDomain, ABoundaryThatNeverMovesIsTheClosedDomain) {
 // inward at ~P / (rho0 c0) ~ 2e-2 mm/us. The held buffer stays exactly at rest, and inside
 // the material between the front and the tracked boundary moves as in the closed domain
 // (whose far face is 2.5 mm away). What moves there is the SPH front's own precursor,
-// falling by ~2.6 per particle ahead of the front's toe: 1.6e-2 mm/us at the toe, 2e-7 at
-// the boundary 6 h ahead, where the held particles stop it; the difference that makes is
-// at most 7e-8 mm/us (measured), allowed 2e-7 plus 1e-5 of the closed run's velocity, five
-// orders below a free edge. (Releasing the reserve between steps and re-evaluating made it
-// 1e-6 at the toe: the reserve now enters inside a step, in its evaluation.)
+// falling by ~2.2 per particle ahead of the front's toe (static alpha = 1.5, h = 1.5 dx;
+// ~2.6 at alpha = 1, h = 2 dx): 1e-2 mm/us at the toe, 6e-7 at the boundary 6 h ahead,
+// where the held particles stop it; the difference that makes is at most 5.7e-7 mm/us
+// (measured; 7e-8 at alpha = 1, h = 2 dx), allowed 1e-6 plus 1e-5 of the closed run's
+// velocity, four orders below a free edge. (Releasing the reserve between steps and
+// re-evaluating made it 1e-6 at the toe: the reserve now enters inside a step, in its
+// evaluation.) The 6 h between front and boundary hold 9 spacings at h = 1.5 dx.
 TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
   const auto [a, b] = run_closed_and_open("at_rest", {"time.end_us=0.1", "pellet.initial_state=zero_energy"},
                                            {"domain.inflow=tracked"});
@@ -150,10 +152,10 @@ TEST(MovingDomain, InflowingMaterialAtRestStaysAtRest) {
     } else if (x[3 * k] > x_front) {
       ++ahead;
       const double v_closed = closed.at(id[k]);
-      EXPECT_LE(std::abs(v[3 * k] - v_closed), 1e-5 * std::abs(v_closed) + 2e-7) << "x = " << x[3 * k];
+      EXPECT_LE(std::abs(v[3 * k] - v_closed), 1e-5 * std::abs(v_closed) + 1e-6) << "x = " << x[3 * k];
     }
   }
-  EXPECT_GT(ahead, 10u);
+  EXPECT_GE(ahead, 8u);
   EXPECT_GT(held_count, 5u);
 }
 

@@ -79,14 +79,6 @@ void read_geometry(const deck::Deck& d, FlyerSceneConfig& s) {
   }
 }
 
-// h / dx where the deck leaves it: the lattice's kernel-gradient moment
-// sum_b V_b (x_b - x_a) dW/dx_a, 1 in the continuum, is 0.988 in 1D at h = 1.5 dx (waves and
-// decaying shocks run 1.2 % slow: 3.4 ns late at 0.9 mm whatever d/dx) and 0.996 at 2 dx; on
-// square and cubic lattices it is within 0.3 % at 1.5 dx already (docs/physics.md). In 1D
-// sph.moment_correction divides it out; 2 dx keeps the deep peaks closer (+2.0 against
-// +2.6 % at 0.5 mm, d/dx = 80; bench/RESULTS.md).
-double default_h_over_dx(int dimension) { return dimension == 1 ? 2.0 : 1.5; }
-
 // A verification problem's set-up; the flyer's keys and the reaction have no place in it.
 void read_gas(const deck::Deck& d, RunConfig& c) {
   auto& s = c.scene;
@@ -210,8 +202,7 @@ RunConfig make_config(const deck::Deck& d) {
     s.pellet_material = d.string("pellet.material");
     read_geometry(d, s);
   }
-  s.h_over_dx = d.has("resolution.h_over_dx") ? d.number("resolution.h_over_dx")
-                                              : default_h_over_dx(s.dimension);
+  s.h_over_dx = d.number("resolution.h_over_dx");
 
   using materials::LowDensityCorrection;
   c.materials.form = d.string("eos.energy_form") == "literal" ? materials::EnergyForm::literal

@@ -114,9 +114,9 @@ std::vector<KeySpec> make_schema() {
 
   s.push_back(num("resolution.d_over_dx", 40, 1, 1e6,
                   "flyer thickness over the initial particle spacing d/Delta", false));
-  s.push_back({"resolution.h_over_dx", Type::number, std::nullopt, false, 0.5, 4, false, {},
-               "smoothing length over spacing (unset: 2 in 1D, 1.5 in 2D and 3D; the report's "
-               "is 1.5)"});
+  s.push_back(num("resolution.h_over_dx", 1.5, 0.5, 4,
+                  "smoothing length over spacing (the report's 1.5; in 1D sph.moment_correction "
+                  "keeps waves at c there)"));
   s.push_back(choice("resolution.smoothing_length", "auto", {"auto", "constant", "density", "spacing"},
                      "constant: every particle keeps h (the report's 1D runs); density: h = "
                      "h_over_dx (m/rho)^(1/D) follows compression (standard SPH, the report's 2D "
@@ -244,7 +244,7 @@ std::vector<KeySpec> make_schema() {
   s.push_back(num("dissipation.conduction", 0.0, 0, 10,
                   "static and cullen_dehnen modes: the artificial conductivity lambda, fixed "
                   "(the report's SAD: lambda = alpha)"));
-  s.push_back(num("dissipation.alpha", 1.0, 0, 10, "static mode: alpha"));
+  s.push_back(num("dissipation.alpha", 1.5, 0, 10, "static mode: alpha"));
   s.push_back(num("dissipation.amplitude", 5.0, 0, 1e3, "variable mode: source amplitude A = A_u"));
   s.push_back(num("dissipation.alpha_min", 0.0, 0, 10, "variable mode: alpha_min"));
   s.push_back(num("dissipation.alpha_max", 1.0, 0, 10, "variable mode: alpha_max", true));
