@@ -120,11 +120,10 @@ TEST(Run, TimeStepCollapseStopsTheRun) {
 }
 
 // A static alpha above 1 shortens the step (pair::signal_speed): the linear viscosity is a
-// diffusion, and at the CFL number 0.3 with the sound speed alone alpha = 1.5 (h = 2 dx) put the 0.2 mm
-// peak 3 % under the step-converged one (5.231 against 5.390 GPa; 5.386 at 0.25, 5.390 at
-// 0.15). With the step scaled by alpha the default CFL number's gauges are within 0.5 % of
-// half of it: measured 0.04 % at 0.1 and 0.2 mm and 0.36 % at 0.02 mm, where the impact's
-// first steps leave their error (alpha = 1: 0.23 % there, 0.24 % at 0.2 mm).
+// diffusion, and at the CFL number 0.3 with the sound speed alone alpha = 1.5 put the 0.2 mm
+// peak under the step-converged one, by 0.9 % at h = 1.5 dx (5.548 against 5.597 GPa) and
+// 3 % at 2 dx (5.231 against 5.390). With the step scaled by alpha the default CFL number's
+// peaks are within 0.3 % of those at half of it (measured 0.07 %).
 TEST(Run, ViscousStepKeepsAStrongViscosityConverged) {
   const std::vector<std::string> sets = {"resolution.d_over_dx=40", "time.end_us=0.15",
                                          "output.snapshots=false", "dissipation.alpha=1.5"};
@@ -137,7 +136,7 @@ TEST(Run, ViscousStepKeepsAStrongViscosityConverged) {
   for (std::size_t g = 0; g < ref.names.size(); ++g) {
     const double p_ref = *std::max_element(ref.P[g].begin(), ref.P[g].end());
     const double p_run = *std::max_element(run.P[g].begin(), run.P[g].end());
-    EXPECT_NEAR(p_run, p_ref, 0.005 * p_ref) << ref.names[g];
+    EXPECT_NEAR(p_run, p_ref, 0.003 * p_ref) << ref.names[g];
   }
 }
 
