@@ -42,17 +42,19 @@ REF = os.path.join(ROOT, "bench", "out", "lagrangian_d50_v2.2_fine")
 EXTRA = os.environ.get("IGNIS_SET", "").split()
 GAUGES = ["0.02", "0.3", "0.5", "0.7", "0.9"]
 SCHEMES = {
-    "default (static 1, beta 4 alpha, h 2 dx)": [],
+    "default (static 1.5, beta 4 alpha, h 1.5 dx)": [],
+    "static 1, beta 4 alpha, h 2 dx (the default before stop 28)": [
+        "dissipation.alpha=1", "resolution.h_over_dx=2"],
     "report VAD (A 5, beta 2 alpha, lambda, h 1.5 dx)": [
-        "dissipation.mode=variable", "dissipation.amplitude=5", "dissipation.beta_ratio=2",
-        "resolution.h_over_dx=1.5"],
+        "dissipation.mode=variable", "dissipation.amplitude=5", "dissipation.beta_ratio=2"],
     "report SAD 1 (alpha = lambda = 1, h 1.5 dx)": [
-        "dissipation.alpha=1", "dissipation.conduction=1", "dissipation.beta_ratio=2",
-        "resolution.h_over_dx=1.5"],
-    "static 1, beta 4 alpha, h 1.5 dx": ["resolution.h_over_dx=1.5"],
-    "static 1, beta 2 alpha, h 2 dx": ["dissipation.beta_ratio=2"],
-    "Cullen-Dehnen, alpha_max 1, beta 4 alpha": ["dissipation.mode=cullen_dehnen"],
-    "static 1 + van Leer reconstruction": ["dissipation.reconstruction=van_leer"],
+        "dissipation.alpha=1", "dissipation.conduction=1", "dissipation.beta_ratio=2"],
+    "static 1, beta 4 alpha, h 1.5 dx": ["dissipation.alpha=1"],
+    "static 1.5, beta 4 alpha, h 2 dx": ["resolution.h_over_dx=2"],
+    "static 1, beta 2 alpha, h 2 dx": [
+        "dissipation.alpha=1", "dissipation.beta_ratio=2", "resolution.h_over_dx=2"],
+    "Cullen-Dehnen, alpha_max 1, beta 4 alpha, h 1.5 dx": ["dissipation.mode=cullen_dehnen"],
+    "static 1.5 + van Leer reconstruction, h 1.5 dx": ["dissipation.reconstruction=van_leer"],
 }
 
 

@@ -240,12 +240,12 @@ TEST(Reaction, DissipationInExpansionHoldsACoarseDetonationAtTheCjSpeed) {
   // At 5 um spacing (d = 50 um, d/dx = 10) the report's viscosity, on approaching pairs
   // only, lets the products behind the reaction zone jump from the strong point of the
   // wave's Rayleigh line straight to its weak, supersonic point: an expansion shock across
-  // the sonic point, which no dissipation opposes, and the detonation runs 1.7 % fast
-  // (docs/physics.md, "The detonation's sonic point"). With the expansion term in the
-  // products a Taylor wave follows a CJ detonation. Its speed, timed between Lagrangian
-  // gauges at 10 GPa over 3.0-5.8 mm (measured -0.12 %; the front fit of
-  // bench/shock_capture.py detonation also -0.12 %), must be within 0.5 % of D_CJ, issue 10's
-  // target at this spacing; without the term the same run gives +1.7 % and fails.
+  // the sonic point, which no dissipation opposes, and the detonation runs fast: +0.9 %
+  // (+1.7 % at the stop-27 alpha = 1, h = 2 dx; docs/physics.md, "The detonation's sonic
+  // point"). With the expansion term in the products a Taylor wave follows a CJ detonation.
+  // Its speed, timed between Lagrangian gauges at 10 GPa over 3.0-5.8 mm (measured -0.27 %;
+  // the front fit of bench/shock_capture.py detonation also -0.27 %), must be within 0.5 %
+  // of D_CJ, issue 10's target at this spacing; without the term the run fails.
   const std::string dir = test::fresh_dir("cj_coarse");
   const auto out = test::run_deck(kReactiveDeck,
                                   {"resolution.d_over_dx=10", "flyer.velocity_km_s=3.0",
