@@ -219,7 +219,8 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       r.g[k] = g;
       work += pair::work_rate<D>(p.m[b], vab, g);
       dlnrho += pair::density_rate(r.volume[b], vdotr, F);
-      v_sig = std::max(v_sig, pair::signal_speed(c_ab, vdotr, inv_dist, beta_ratio * alpha_ab, alpha_ab));
+      v_sig = std::max(v_sig,
+                       pair::signal_speed(c_ab, vdotr, inv_dist, beta_ratio * alpha_ab, alpha_ab));
 
       if (!same) continue;
       const double de_ab = r.e_thermal[a] - r.e_thermal[b];
