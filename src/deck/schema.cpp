@@ -272,7 +272,7 @@ std::vector<KeySpec> make_schema() {
                      "face that reaches c^2 < 0 (docs/physics.md)"));
   s.push_back(boolean("sph.moment_correction", true,
                       "1D: each pair's kernel gradient divided by its lattice moment at the "
-                      "particles' own spacing (0.996 at h = 2 dx), so that waves run at c "
+                      "particles' own spacing (0.988 at h = 1.5 dx), so that waves run at c "
                       "(docs/physics.md); false: the report's kernel. No effect in 2D and 3D"));
   s.push_back(boolean("sph.skip_rest", true,
                       "skip the particles still at rest among neighbours at rest, whose rates "
