@@ -133,8 +133,8 @@ TEST(Reaction, FrontRuleFindsWhereTheShockReachesTheDetonationSpeed) {
 
 // The default resolution mode (ahead) carries a detonation through to the end of the run
 // and agrees with standard SPH: 50 um at 2.8 km/s, d/dx = 20, to 0.8 us. Measured: L_run
-// 0.68375 against 0.68125 mm (one spacing, 2.5 um, apart; 2 asserted), the 0.5 mm gauge's
-// peak 18.396 against 18.405 GPa (0.05 %; 1 % asserted). Coarsening the burnt products
+// 0.69625 mm in both (5 um asserted), the 0.5 mm gauge's peak 17.357 against 17.361 GPa
+// (0.02 %; 1 % asserted). Coarsening the burnt products
 // behind the detonation (resolution.coarsen_burnt = true) ended this run with an
 // unphysical state at 0.50 us.
 TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
@@ -151,6 +151,8 @@ TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
     const auto g = diagnostics::read_gauges_csv(dir + "/gauges_max.csv");
     peak[k] = *std::max_element(g.P[1].begin(), g.P[1].end());
   }
+  std::printf("ahead against standard: L_run %.5f / %.5f mm, 0.5 mm peak %.3f / %.3f GPa\n", L_run[1],
+              L_run[0], peak[1], peak[0]);
   EXPECT_NEAR(L_run[1], L_run[0], 0.005);
   EXPECT_NEAR(peak[1], peak[0], 0.01 * peak[0]);
 }
@@ -205,7 +207,8 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   // 10 GPa (below the spike, above anything ahead), and the pressure at its sonic point
   // (where u + c falls to the measured D behind the spike: the CJ condition) must match the
   // CJ state of the products' JWL from ignis' own solver to 1 %. Measured at d/dx = 60:
-  // D -0.03 %, P +0.81 % (d/dx = 40: D +0.24 %, P +1.2 %; d/dx = 80: D -0.10 %, P +0.93 %);
+  // D -0.22 %, P -0.07 % (stop 27's alpha = 1, h = 2 dx: D -0.03 %, P +0.81 %; d/dx = 40:
+  // D +0.24 %, P +1.2 %; d/dx = 80: D -0.10 %, P +0.93 %);
   // with the report's viscosity (dissipation.expansion = none) D was 1.8 % fast at d/dx = 20
   // (an expansion shock from the strong to the weak point behind the reaction zone; the
   // next test), so the test runs at 60.
@@ -233,6 +236,8 @@ TEST(Reaction, SteadyDetonationReachesTheChapmanJouguetState) {
   const double lo = vel[3 * k] + c[k], hi = vel[3 * (k + 1)] + c[k + 1];
   const double w = (D - lo) / (hi - lo);
   const double P_sonic = P[k] + w * (P[k + 1] - P[k]);
+  std::printf("CJ state: D / D_CJ - 1 = %+.2f %%, P_sonic / P_CJ - 1 = %+.2f %%\n", 100 * (D / cj.D - 1),
+              100 * (P_sonic / cj.P - 1));
   EXPECT_NEAR(P_sonic, cj.P, 0.01 * cj.P) << "CJ P = " << cj.P;
 }
 

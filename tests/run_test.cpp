@@ -227,8 +227,9 @@ TEST(Gauges, TheMaximumSinceTheLastSampleSeesASpikeTheSamplesMiss) {
 
 // Regularised onto the initial lattice every 50 steps (section 6.1.1's mode b), the 1D
 // impact keeps its gauges: peaks within 3 % and arrivals within 0.5 ns of the standard run
-// (measured: 0.9 % and 0.1 ns at d/dx = 20; the standard run's own error against the
-// Lagrangian reference at this resolution is ~4 %), and its total energy to round-off.
+// (measured: 2.2 % and 0.2 ns at d/dx = 20, 0.9 % and 0.1 ns with stop 27's alpha = 1,
+// h = 2 dx: the wider front carries more of the remap's smoothing), and its total energy
+// to round-off.
 // Run `test`'s gauges against run `ref`'s: each peak within `peak` of the reference's (or of
 // `floor` GPa where that is larger), each arrival at 1 GPa within `arrival` us.
 void expect_same_gauges(const std::string& test, const std::string& ref_dir, double peak, double floor,
@@ -250,7 +251,7 @@ void expect_same_gauges(const std::string& test, const std::string& ref_dir, dou
 // No shocked particle is remapped, so the gauges are the fine uniform run's to what the
 // coarse particles beyond the band can change: nothing reaches them before they are
 // refined. Measured: peaks within 0.02 %, arrivals equal at the 0.05 ns sampling; allowed
-// 0.5 % and 0.1 ns. Fewer particle-steps (measured 0.81 of the uniform run's at this short
+// 0.5 % and 0.1 ns. Fewer particle-steps (measured 0.86 of the uniform run's at this short
 // time, the band a large part of the 1.5 mm pellet; 0.36 at d/dx = 80 to 0.3 us; allowed
 // 0.9), total energy to round-off.
 TEST(Run, AheadZoningKeepsTheGaugesOfTheFineRun) {
