@@ -13,8 +13,11 @@
 // - pristine: still in its material's initial state, to 1e-9 (rho and e; nothing but SPH's
 //   exponentially small precursor has reached it, so remapping it is exact to that);
 // - quiet: fully burnt (where coarsen_burnt is set), pristine and at rest, or (where a quiet
-//   pressure is set) inert (unburnt), below that pressure in magnitude and not compressing:
-//   released. Burnt products coarsened behind a 1D detonation grew velocity and mass noise
+//   pressure is set) explosive not fully burnt, below that pressure in magnitude and not
+//   compressing: released. Released explosive does not ignite (ignition needs rho / rho0 >
+//   1 + a, far above such a pressure) and grows at most G1 P^y (0.37 /us at 1 GPa for
+//   HNS-IV). The flyer is never released: a thin body coarsened to leaves as deep as itself
+//   leaves their lattices no site inside it. Burnt products coarsened behind a 1D detonation grew velocity and mass noise
 //   at the coarse side until a particle's state went unphysical (5 of 6 runs of
 //   examples/1d/flyer_reactive.toml at d/dx = 20-80, 2.3 and 2.8 km/s; none with them
 //   left alone): they are disturbed unless coarsen_burnt is set;
@@ -25,10 +28,11 @@
 //   pristine bodies in motion;
 // - disturbed where the indicators leave it out: neither a seed nor quiet (it does not draw
 //   the band, and mode e does not remap it).
-// The band is every point within `lead` of a seed: as deep as a shock travels until the next
-// regularisation plus a buffer, so the material the shock will reach is refined while it is
-// still pristine. Band leaves are refined to the finest level; every other leaf holds only
-// quiet material and is coarsened (2:1 balanced in between).
+// The band is every point within reach of a seed (its kernel's and its coarser neighbour's),
+// and every leaf of pristine material within the seed's lead: as deep as a shock travels
+// until the next regularisation plus a buffer, so the material the shock will reach is
+// refined while it is still pristine (SeedBand). Band leaves are refined to the finest level;
+// the others are coarsened where they hold only quiet material (2:1 balanced in between).
 //
 // Which leaves are remapped: all of them (section 6.1.1's mode d, the report's
 // regularisation), or (ignis's mode e) only those whose particles' spacing differs from the
@@ -45,6 +49,7 @@
 // their shares, and mass, momentum, energy and m F are conserved over the ranks.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -73,7 +78,8 @@ struct AdaptSettings {
   double h_over_dx = 2;
   double lead = 0;          // mm: the band's reach around the seeds
   double F_low = 1e-4, F_high = 0.99;  // burning between them; fully burnt above F_high
-  double quiet_pressure = 0;           // GPa: released inert material is below it in magnitude (0: none is)
+  double quiet_pressure = 0;           // GPa: released explosive is below it in magnitude (0: none is)
+  int explosive = -1;                  // the material that may be released (-1: none)
   double shock_indicator = 0;          // -h div v / c above it: the shock band (0: every disturbed particle seeds)
   double burn_gradient = 0;            // |grad F| h above it: the burn band (0: F_low < F < F_high)
   double lead_factor = 1.5;            // the band: this times the seeds' travel to the next regularisation
@@ -166,11 +172,12 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     const bool at_rest = p.v[a].squaredNorm() <= tol * tol;
     const bool burnt = burning && p.F[a] >= s.F_high;
     const bool inert = !burning || p.F[a] <= s.F_low;
-    const bool released = inert && std::abs(p.P[a]) < s.quiet_pressure && p.div_v[a] >= 0.0;
+    const bool released = p.material[a] == s.explosive && !burnt && std::abs(p.P[a]) < s.quiet_pressure &&
+                          p.div_v[a] >= 0.0;
     const bool quiet = (burnt && s.coarsen_burnt) || released;
     const bool shock_band =
         s.shock_indicator > 0 ? -p.h[a] * p.div_v[a] > s.shock_indicator * p.c[a] : !quiet && !burnt;
-    const bool burn_band = s.burn_gradient > 0 ? steepness[a] > s.burn_gradient : !inert && !burnt;
+    const bool burn_band = s.burn_gradient > 0 ? steepness[a] > s.burn_gradient : !inert && !burnt && !quiet;
     if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
     else if (shock_band || burn_band) c.kind[a] = Kind::seed;
     else c.kind[a] = quiet ? Kind::quiet : Kind::disturbed;
@@ -181,51 +188,119 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
   return c;
 }
 
-// Whether a box lies within `lead` of some seed point: the seeds hashed by cells of `lead`.
+// Whether a leaf belongs to the band: within `reach` of some seed point, or within that seed's
+// lead where the leaf holds pristine material. The lead is for what the shock will run into
+// before the next regularisation, and only pristine material lies ahead of it; toward
+// released or burnt material behind, the band needs only the kernels' reach. A seed's lead is
+// either one distance for all (reach = lead: the same distance all round), or `travel` times
+// its own signal speed (c + |v|), plus a margin: a shock runs slower than the sound behind it
+// (c + u_p behind > U_s), so the shocked seeds a few h behind its foot lead it, and a front
+// decayed far from the impact draws a shorter lead than the hot impact face. Each seed's ball
+// is its own, so the band is the same over any number of ranks. Seeds are hashed by cells of
+// the longest lead, pristine points by cells of the reach.
 template <int D>
 class SeedBand {
  public:
-  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, double lead) : p_(p), lead_(lead) {
-    for (std::size_t a = 0; a < p.n_real; ++a)
-      if (c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving)
-        cells_[key(cell_of(p.x[a]))].push_back(static_cast<std::uint32_t>(a));
+  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, double lead, double reach = -1)
+      : p_(p), lead_(lead), reach_(reach < 0 ? lead : std::min(reach, lead)) {
+    hash(c);
   }
 
-  bool near(const grid::Leaf<D>& leaf) const {
-    Index lo, hi;
-    for (int d = 0; d < D; ++d) {
-      lo[d] = static_cast<long>(std::floor((leaf.lo[d] - lead_) / lead_));
-      hi[d] = static_cast<long>(std::floor((leaf.lo[d] + leaf.size + lead_) / lead_));
-    }
-    Index c = lo;
-    for (bool more = true; more;) {
-      const auto it = cells_.find(key(c));
-      if (it != cells_.end())
-        for (std::uint32_t a : it->second) {
-          double gap2 = 0;
-          for (int d = 0; d < D; ++d) {
-            const double g = std::max({0.0, leaf.lo[d] - p_.x[a][d], p_.x[a][d] - leaf.lo[d] - leaf.size});
-            gap2 += g * g;
-          }
-          if (gap2 < lead_ * lead_) return true;
-        }
-      more = false;
-      for (int d = 0; d < D; ++d) {
-        if (++c[d] <= hi[d]) {
-          more = true;
-          break;
-        }
-        c[d] = lo[d];
-      }
-    }
-    return false;
+  // A seed's lead is travel * its signal (c + |v|) + `margin`; `fastest`: the largest signal
+  // of any seed (on any rank: the cells are then the same everywhere).
+  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, const std::vector<double>& signal, double travel,
+           double margin, double reach, double fastest)
+      : p_(p), lead_(std::max(travel * fastest + margin, reach)), reach_(reach) {
+    hash(c);
+    own_lead_.assign(p.n_real, lead_);
+    for (std::size_t a = 0; a < p.n_real; ++a)
+      if (is_seed(c.kind[a])) own_lead_[a] = std::min(lead_, travel * signal[a] + margin);
   }
+
+  // What this rank's particles say of a leaf: {a seed within its reach, a seed within its
+  // lead, pristine material inside}. Over several ranks each part is reduced on its own
+  // before `in_band` combines them: the seed and the pristine material beside it may lie on
+  // different ranks.
+  using Parts = std::array<bool, 3>;
+  Parts parts(const grid::Leaf<D>& leaf) const {
+    const bool reach = any_within(seeds_, leaf, reach_, [this](std::uint32_t) { return reach_; });
+    if (reach || reach_ >= lead_) return {reach, reach, false};
+    const bool pristine = any_within(pristine_, leaf, 0.0, [](std::uint32_t) { return 0.0; });
+    const bool lead = own_lead_.empty() ? any_within(seeds_, leaf, lead_, [this](std::uint32_t) { return lead_; })
+                                        : any_within(seeds_, leaf, lead_, [this](std::uint32_t a) { return own_lead_[a]; });
+    return {false, lead, pristine};
+  }
+  static bool in_band(const Parts& q) { return q[0] || (q[1] && q[2]); }
+
+  // The leaf's band flag from this rank's particles alone (one rank: the band).
+  bool near(const grid::Leaf<D>& leaf) const { return in_band(parts(leaf)); }
+
+  double lead() const { return lead_; }
 
  private:
   using Index = Eigen::Array<long, D, 1>;
-  Index cell_of(const sph::Vec<D>& x) const {
+  struct Cells {
+    double size;
+    std::unordered_map<long, std::vector<std::uint32_t>> cells;
+  };
+
+  static bool is_seed(Kind k) { return k == Kind::seed || k == Kind::pristine_moving; }
+
+  void hash(const Classified<D>& c) {
+    for (std::size_t a = 0; a < p_.n_real; ++a) {
+      const Kind k = c.kind[a];
+      if (is_seed(k)) seeds_.cells[key(cell_of(p_.x[a], lead_))].push_back(static_cast<std::uint32_t>(a));
+      if (reach_ < lead_ && (k == Kind::pristine_at_rest || k == Kind::pristine_moving))
+        pristine_.cells[key(cell_of(p_.x[a], reach_))].push_back(static_cast<std::uint32_t>(a));
+    }
+  }
+
+  // Calls f on every cell index from lo to hi (inclusive) until it returns true.
+  template <class Fn>
+  static bool for_each_cell(const Index& lo, const Index& hi, Fn&& f) {
+    Index c = lo;
+    for (;;) {
+      if (f(c)) return true;
+      int d = 0;
+      for (; d < D; ++d) {
+        if (++c[d] <= hi[d]) break;
+        c[d] = lo[d];
+      }
+      if (d == D) return false;
+    }
+  }
+
+  // Whether a point a of `cells` lies within dist(a) of the leaf's box (0: inside it);
+  // `reach` bounds every dist(a) and is at most the cells' size.
+  template <class Dist>
+  bool any_within(const Cells& cells, const grid::Leaf<D>& leaf, double reach, Dist&& dist) const {
+    Index lo, hi;
+    for (int d = 0; d < D; ++d) {
+      lo[d] = static_cast<long>(std::floor((leaf.lo[d] - reach) / cells.size));
+      hi[d] = static_cast<long>(std::floor((leaf.lo[d] + leaf.size + reach) / cells.size));
+    }
+    return for_each_cell(lo, hi, [&](const Index& k) {
+      const auto it = cells.cells.find(key(k));
+      if (it == cells.cells.end()) return false;
+      for (std::uint32_t a : it->second) {
+        double gap2 = 0;
+        bool inside = true;
+        for (int d = 0; d < D; ++d) {
+          const double below = leaf.lo[d] - p_.x[a][d], above = p_.x[a][d] - leaf.lo[d] - leaf.size;
+          inside = inside && below <= 0.0 && above < 0.0;
+          const double g = std::max({0.0, below, above});
+          gap2 += g * g;
+        }
+        const double r = dist(a);
+        if (r > 0 ? gap2 < r * r : inside) return true;
+      }
+      return false;
+    });
+  }
+
+  static Index cell_of(const sph::Vec<D>& x, double size) {
     Index c;
-    for (int d = 0; d < D; ++d) c[d] = static_cast<long>(std::floor(x[d] / lead_));
+    for (int d = 0; d < D; ++d) c[d] = static_cast<long>(std::floor(x[d] / size));
     return c;
   }
   static long key(const Index& c) {
@@ -234,16 +309,41 @@ class SeedBand {
     return k;
   }
   const sph::ParticleSet<D>& p_;
-  double lead_;
-  std::unordered_map<long, std::vector<std::uint32_t>> cells_;
+  double lead_ = 0, reach_ = 0;
+  Cells seeds_{lead_, {}}, pristine_{reach_, {}};
+  std::vector<double> own_lead_;  // per particle (seeds only); empty: lead_ for every seed
 };
 
+// 1 for each leaf of f in the band (leaves at `below_level` and finer are not asked: 0),
+// from the parts of every rank of `comm`.
+template <int D, std::size_t N>
+std::vector<int> band_flags(const grid::Forest<D>& f, const std::function<std::array<bool, N>(const grid::Leaf<D>&)>& parts,
+                            const std::function<bool(const std::array<bool, N>&)>& in_band, const parallel::Comm& comm,
+                            int below_level = std::numeric_limits<int>::max()) {
+  std::vector<double> said(N * f.size(), 0.0);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (f.leaf(k).level >= below_level) continue;
+    const std::array<bool, N> q = parts(f.leaf(k));
+    for (std::size_t j = 0; j < N; ++j) said[N * k + j] = q[j] ? 1.0 : 0.0;
+  }
+  comm.max(said);
+  std::vector<int> flags(f.size(), 0);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    std::array<bool, N> q;
+    for (std::size_t j = 0; j < N; ++j) q[j] = said[N * k + j] > 0;
+    flags[k] = f.leaf(k).level < below_level && in_band(q) ? 1 : 0;
+  }
+  return flags;
+}
+
 // A forest over p's real particles (whole trees of the coarsest leaf side, aligned on the
-// origin), its leaves refined to the finest level wherever `in_band` says so on some rank
-// of `comm` (the same forest on each).
-template <int D>
+// origin), its leaves refined to the finest level wherever `in_band` says so of the parts
+// that `parts` gives of a leaf on each rank of `comm`, each part reduced (or) over the ranks
+// first (the same forest on each).
+template <int D, std::size_t N>
 grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s,
-                            const std::function<bool(const grid::Leaf<D>&)>& in_band,
+                            const std::function<std::array<bool, N>(const grid::Leaf<D>&)>& parts,
+                            const std::function<bool(const std::array<bool, N>&)>& in_band,
                             const parallel::Comm& comm = {}) {
   const double tree = s.tree_size();
   std::vector<double> low(D, std::numeric_limits<double>::infinity()), high(D, -std::numeric_limits<double>::infinity());
@@ -262,18 +362,21 @@ grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s
   }
   grid::Forest<D> f(lo, tree, trees, 0, s.levels);
   for (int pass = 0; pass < s.levels; ++pass) {
-    std::vector<double> tagged(f.size(), 0.0);
-    for (std::size_t k = 0; k < f.size(); ++k)
-      if (f.leaf(k).level < s.levels && in_band(f.leaf(k))) tagged[k] = 1.0;
-    comm.max(tagged);
-    std::vector<int> tags(f.size(), 0);
-    bool any = false;
-    for (std::size_t k = 0; k < f.size(); ++k)
-      if (tagged[k] > 0) tags[k] = 1, any = true;
-    if (!any) break;
+    const std::vector<int> tags = band_flags<D, N>(f, parts, in_band, comm, s.levels);
+    if (std::find(tags.begin(), tags.end(), 1) == tags.end()) break;
     f.adapt(tags);
   }
   return f;
+}
+
+// One part per leaf: a plain band predicate.
+template <int D>
+grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s,
+                            const std::function<bool(const grid::Leaf<D>&)>& in_band,
+                            const parallel::Comm& comm = {}) {
+  return forest_over<D, 1>(
+      p, s, [&in_band](const grid::Leaf<D>& l) { return std::array<bool, 1>{in_band(l)}; },
+      [](const std::array<bool, 1>& q) { return q[0]; }, comm);
 }
 
 struct AdaptReport {

@@ -128,6 +128,53 @@ TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {
   for (const auto& face : f.faces()) EXPECT_LE(std::abs(f.leaf(face.low).level - f.leaf(face.high).level), 1);
 }
 
+// The band reaches far only toward pristine material, and each seed as far as its own signal
+// runs. burning_state's seeds on [2, 4) carry c + |v| = 10, those on [4, 5) 2; travel 0.01,
+// reach 0.005: the band runs 0.025 ahead of the shock at 5 (the slow seeds' lead; the fast
+// ones' 0.105 ends at 4.105, inside the seeds) and only 0.005 into the burnt (quiet) material
+// below 2. One lead for all (0.105) reaches 0.105 both ways.
+TEST(Adaptive, TheBandLeadsEachSeedsOwnSignalIntoPristineMaterialOnly) {
+  const auto p = burning_state();
+  const auto s = settings_1d();
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  std::vector<double> signal(p.n_real, 0.0);
+  for (std::size_t a = 0; a < p.n_real; ++a) signal[a] = p.x[a][0] < 4.0 ? 10.0 : 2.0;
+  const coupling::SeedBand<1> band(p, c, signal, 0.01, 0.005, 0.005, 10.0);
+  EXPECT_DOUBLE_EQ(band.lead(), 0.105);
+  auto in_band = [&band](double lo, double size) { return band.near(grid::Leaf<1>{3, {lo}, size}); };
+  EXPECT_TRUE(in_band(5.02, 1e-3));    // within 0.025 of the last seed (4.9995), pristine
+  EXPECT_FALSE(in_band(5.03, 1e-3));   // beyond it
+  EXPECT_TRUE(in_band(1.996, 1e-3));   // within the reach of the first seed (2.0005), burnt
+  EXPECT_FALSE(in_band(1.99, 1e-3));   // within the fast seeds' lead, but nothing pristine there
+  const coupling::SeedBand<1> one_lead(p, c, 0.105);
+  EXPECT_TRUE(one_lead.near(grid::Leaf<1>{3, {5.1}, 1e-3}));
+  EXPECT_TRUE(one_lead.near(grid::Leaf<1>{3, {1.9}, 1e-3}));
+}
+
+// Released explosive (below the quiet pressure, not compressing) is quiet, burning or not;
+// the flyer in the same state is not (a thin body coarsened loses its lattice sites).
+TEST(Adaptive, ReleasedExplosiveIsQuietAndTheFlyerNever) {
+  auto p = burning_state();
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (p.x[a][0] >= 5.0) continue;
+    p.P[a] = 0.5;
+    p.div_v[a] = 0.1;
+    p.F[a] = p.x[a][0] < 3.0 ? 0.0 : 0.4;
+    p.material[a] = p.x[a][0] < 1.0 ? 0 : 1;
+  }
+  const auto pristine = coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2));
+  auto s = settings_1d();
+  s.quiet_pressure = 1.0;
+  s.explosive = 1;
+  const auto c = coupling::classify(p, pristine, s);
+  auto kind_at = [&](double x) { return c.kind[static_cast<std::size_t>(x / 1e-3)]; };
+  EXPECT_EQ(kind_at(0.5), coupling::Kind::seed);   // the flyer
+  EXPECT_EQ(kind_at(2.0), coupling::Kind::quiet);  // unburnt explosive, released
+  EXPECT_EQ(kind_at(4.0), coupling::Kind::quiet);  // burning explosive, released
+  s.quiet_pressure = 0.4;                          // now above it: a seed again
+  EXPECT_EQ(coupling::classify(p, pristine, s).kind[4000], coupling::Kind::seed);
+}
+
 // By default (resolution.coarsen_burnt unset) fully burnt products are disturbed: neither
 // quiet (mode ahead never coarsens them) nor seeds.
 TEST(Adaptive, BurntProductsAreLeftAloneUnlessTheyMayBeCoarsened) {

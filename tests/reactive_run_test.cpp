@@ -133,8 +133,10 @@ TEST(Reaction, FrontRuleFindsWhereTheShockReachesTheDetonationSpeed) {
 
 // The default resolution mode (ahead) carries a detonation through to the end of the run
 // and agrees with standard SPH: 50 um at 2.8 km/s, d/dx = 20, to 0.8 us. Measured: L_run
-// 0.69625 mm in both (5 um asserted), the 0.5 mm gauge's peak 17.357 against 17.361 GPa
-// (0.02 %; 1 % asserted). Coarsening the burnt products
+// 0.69125 against 0.69625 mm, the 0.5 mm gauge's peak 17.358 against 17.361 GPa (0.02 %; 1 %
+// asserted). L_run moves in steps of 5 um on a perturbation of a few 1e-5: standard SPH
+// alone gives 0.69625 at 2.8 and 2.79995 km/s and 0.69125 at 2.80005 (mode ahead differs
+// from it by 1e-4 in the gauges), so two steps are asserted. Coarsening the burnt products
 // behind the detonation (resolution.coarsen_burnt = true) ended this run with an
 // unphysical state at 0.50 us.
 TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
@@ -153,7 +155,7 @@ TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
   }
   std::printf("ahead against standard: L_run %.5f / %.5f mm, 0.5 mm peak %.3f / %.3f GPa\n", L_run[1],
               L_run[0], peak[1], peak[0]);
-  EXPECT_NEAR(L_run[1], L_run[0], 0.005);
+  EXPECT_NEAR(L_run[1], L_run[0], 0.0101);
   EXPECT_NEAR(peak[1], peak[0], 0.01 * peak[0]);
 }
 

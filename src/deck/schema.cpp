@@ -143,10 +143,11 @@ std::vector<KeySpec> make_schema() {
                "zoned, grid, ahead: the coarsest d/Delta, resolution.d_over_dx over a power of "
                "2 (unset: resolution.d_over_dx / 8, or / 4, / 2 where d/Delta < 8, < 4; zoned: / 4)"});
   s.push_back({"resolution.quiet_pressure_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
-               "grid, ahead: unburnt material below this pressure in magnitude and not "
-               "compressing is released (quiet: it may be coarsened; never refined again); "
-               "unset: 0, none is (a flyer coarsened and refined as waves cross it can grow a "
-               "tensile instability)"});
+               "grid, ahead: explosive not fully burnt, below this pressure in magnitude and "
+               "not compressing, is released (quiet: it may be coarsened; never refined again; "
+               "it grows at most G1 P^y, 0.37 /us at 1 GPa); the flyer never is; unset: 0, none "
+               "is (bench/RESULTS.md: at 1 GPa section 6.1.1 takes 3 % fewer particle-steps, and "
+               "released material a later wave reaches is left coarse)"});
   s.push_back({"resolution.shock_indicator", Type::number, std::nullopt, false, 0, 100, true, {},
                "grid, ahead: the shock band: unburnt material seeds the refined band only where "
                "-h div v / c exceeds this (disturbed material below it neither draws the band nor "
@@ -157,8 +158,9 @@ std::vector<KeySpec> make_schema() {
                "disturbed, unless the shock band holds it); unset: where resolution.burn_low < F "
                "< resolution.burn_high"});
   s.push_back({"resolution.lead_factor", Type::number, std::nullopt, false, 0, 100, true, {},
-               "grid, ahead: the band reaches this many times as far as the fastest seed's "
-               "signal (c + |v|) runs until the next regularisation, plus h_fine + h_coarse; "
+               "grid, ahead: the band reaches into pristine material this many times as far as "
+               "each seed's own signal (c + |v|) runs until the next regularisation, plus "
+               "h_fine + h_coarse (toward other material, h_fine + h of the next level only); "
                "unset: 1.5"});
   s.push_back({"resolution.coarsen_burnt", Type::boolean, std::nullopt, false, 0, 0, false, {},
                "ahead: true: fully burnt products (F >= resolution.burn_high) are quiet and may be "

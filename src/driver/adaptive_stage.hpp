@@ -87,23 +87,21 @@ struct AdaptiveRegularisation : Stage<D> {
         coupling::classify(p, pristine, settings,
                            settings.burn_gradient > 0 ? coupling::burn_steepness(p, sim.work().neighbours)
                                                       : std::vector<double>{});
-    const double lead = lead_distance(sim, c);
-    const coupling::SeedBand<D> seeds(p, c, lead);
-    std::function<bool(const grid::Leaf<D>&)> in_band = [&](const grid::Leaf<D>& leaf) {
-      return seeds.near(leaf);
-    };
+    const coupling::SeedBand<D> seeds = seed_band(sim, c);
+    const double lead = seeds.lead();
+    using Parts = typename coupling::SeedBand<D>::Parts;
+    std::function<Parts(const grid::Leaf<D>&)> parts = [&](const grid::Leaf<D>& leaf) { return seeds.parts(leaf); };
     if (zoning == Zoning::zoned)
-      in_band = [this](const grid::Leaf<D>& leaf) {
+      parts = [this](const grid::Leaf<D>& leaf) {
         for (int d = 1; d < D; ++d)
-          if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return false;
-        return true;
+          if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return Parts{};
+        return Parts{true, true, false};
       };
+    const std::function<bool(const Parts&)> in_band = coupling::SeedBand<D>::in_band;
     const parallel::Comm& comm = sim.comm();
-    const grid::Forest<D> forest = coupling::forest_over<D>(p, settings, in_band, comm);
+    const grid::Forest<D> forest = coupling::forest_over<D, 3>(p, settings, parts, in_band, comm);
     leaves = forest.leaves();
-    std::vector<double> banded(forest.size());
-    for (std::size_t k = 0; k < forest.size(); ++k) banded[k] = in_band(forest.leaf(k));
-    comm.max(banded);
+    const std::vector<int> banded = coupling::band_flags<D, 3>(forest, parts, in_band, comm);
     band.assign(banded.begin(), banded.end());
     std::vector<double> spacing;
     if (zoning == Zoning::grid) spacing = h_field_spacing(forest, comm);
@@ -123,11 +121,11 @@ struct AdaptiveRegularisation : Stage<D> {
       if (evaluate) sim.reevaluate_keeping(r.kept);
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um), "
+    log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um, reach {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
                     "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf, {} empty leaves filled; {:.3g} s "
                     "({:.3g} s classifying, building the forest and, in mode grid, its h field{})",
-                    sim.steps(), sim.time(), r.leaves, std::count(band.begin(), band.end(), 1), lead * 1e3, r.before, r.after,
+                    sim.steps(), sim.time(), r.leaves, std::count(band.begin(), band.end(), 1), lead * 1e3, reach_distance() * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
                     r.transfer.dropped, r.stranded, r.filled, dt, t_forest, clock.in_steps(dt)));
     if (zoning == Zoning::ahead && r.stranded > 0)
@@ -180,24 +178,36 @@ struct AdaptiveRegularisation : Stage<D> {
   }
 
  private:
-  // How far the band reaches from the seeds: lead_factor (1.5) times as far as the fastest
-  // seed's signal (c + |v|) runs in the N steps to the next regularisation (at the last
-  // step's dt; before the first, the CFL bound on it), plus h_fine + h_coarse, the reach
-  // between a fine particle and a coarse one: the coarse particles beside the band see
-  // nothing until then.
-  double lead_distance(const Simulation<D>& sim, const coupling::Classified<D>& c) const {
+  // The band's reach toward pristine material: lead_factor (1.5) times as far as each seed's
+  // signal (c + |v|) runs in the N steps to the next regularisation (at the last step's dt;
+  // before the first, the CFL bound on it), plus h_fine + h_coarse: SPH's precursor runs a
+  // few h ahead of the shock above the pristine tolerance, and a coarse particle it reaches
+  // before it is refined stays coarse in the band (with h_fine + h of the next level only,
+  // the 1D inert impact's plateau rose by 2.6 %).
+  coupling::SeedBand<D> seed_band(const Simulation<D>& sim, const coupling::Classified<D>& c) const {
     const auto& p = sim.particles();
-    double speed = 0, h_min = std::numeric_limits<double>::infinity();
+    std::vector<double> signal(p.n_real);
+    double fastest = 0, h_min = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < p.n_real; ++a) {
       h_min = std::min(h_min, p.h[a]);
+      signal[a] = p.c[a] + p.v[a].norm();
       if (c.kind[a] == coupling::Kind::seed || c.kind[a] == coupling::Kind::pristine_moving)
-        speed = std::max(speed, p.c[a] + p.v[a].norm());
+        fastest = std::max(fastest, signal[a]);
     }
-    speed = sim.comm().max(speed);
+    fastest = sim.comm().max(fastest);
     h_min = sim.comm().min(h_min);
-    const double dt = sim.dt() > 0 ? sim.dt() : (speed > 0 ? cfl * h_min / speed : 0.0);
-    const double reach = settings.h_over_dx * settings.fine_spacing * (1.0 + std::ldexp(1.0, settings.levels));
-    return settings.lead_factor * static_cast<double>(std::max(every, 1L)) * dt * speed + reach;
+    const double dt = sim.dt() > 0 ? sim.dt() : (fastest > 0 ? cfl * h_min / fastest : 0.0);
+    const double travel = settings.lead_factor * static_cast<double>(std::max(every, 1L)) * dt;
+    const double precursor = settings.h_over_dx * settings.fine_spacing * (1.0 + std::ldexp(1.0, settings.levels));
+    return coupling::SeedBand<D>(p, c, signal, travel, precursor, reach_distance(), fastest);
+  }
+
+  // How far the band reaches from the seeds in any case: h_fine + h of the next level, the
+  // reach between a fine particle and its coarser neighbour (the forest is 2:1 balanced
+  // across faces, edges and corners, so the leaves beside the band are one level coarser).
+  // Toward quiet material, which has no precursor to keep out, nothing more is needed.
+  double reach_distance() const {
+    return settings.h_over_dx * settings.fine_spacing * (1.0 + (settings.levels > 0 ? 2.0 : 1.0));
   }
 
   // Mode d: the particle spacing per leaf from the smoothing-length field, the leaves'

@@ -31,6 +31,7 @@ AdaptiveRegularisation<D>* add_resolution_stage(Simulation<D>& sim, const RunCon
   a.h_over_dx = cfg.scene.h_over_dx;
   a.per_leaf = static_cast<int>(std::ceil(2.0 * cfg.scene.h_over_dx - 1e-9));
   a.quiet_pressure = cfg.quiet_pressure;
+  a.explosive = sim.scene().reactive_material;
   a.F_low = cfg.burn_low;
   a.shock_indicator = cfg.shock_indicator;
   a.lead_factor = cfg.lead_factor;
