@@ -134,7 +134,7 @@ std::vector<KeySpec> make_schema() {
                      "(d: every N steps, every particle remapped on the forest with PETSc's h "
                      "field); ahead (e: every N steps, only pristine material ahead of the "
                      "shock refined and quiet material coarsened; nothing shocked or burning is "
-                     "remapped). zoned, grid and ahead are fine at resolution.d_over_dx and "
+                     "remapped unless resolution.quiet_pressure_GPa releases it). zoned, grid and ahead are fine at resolution.d_over_dx and "
                      "coarse at resolution.base_d_over_dx"));
   s.push_back({"resolution.regularise_every", Type::integer, std::nullopt, false, 1, 1e9, false, {},
                "steps between regularisations in the modes uniform, grid and ahead (unset: "
