@@ -17,8 +17,9 @@
 //   compressing: released. Released explosive does not ignite (ignition needs rho / rho0 >
 //   1 + a, far above such a pressure) and grows at most G1 P^y (0.37 /us at 1 GPa for
 //   HNS-IV). The flyer is never released: a thin body coarsened to leaves as deep as itself
-//   leaves their lattices no site inside it. Burnt products coarsened behind a 1D detonation grew velocity and mass noise
-//   at the coarse side until a particle's state went unphysical (5 of 6 runs of
+//   leaves their lattices no site inside it. Burnt products coarsened behind a 1D
+//   detonation grew velocity and mass noise at the coarse side until a particle's state
+//   went unphysical (5 of 6 runs of
 //   examples/1d/flyer_reactive.toml at d/dx = 20-80, 2.3 and 2.8 km/s; none with them
 //   left alone): they are disturbed unless coarsen_burnt is set;
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
@@ -126,6 +127,11 @@ PristineState pristine_state_of(const sph::ParticleSet<D>& p, const parallel::Co
 
 enum class Kind : std::uint8_t { seed, pristine_moving, pristine_at_rest, quiet, disturbed };
 
+// The kinds that draw the band (a pristine body in motion is about to strike), and those
+// still in their initial state.
+inline bool draws_band(Kind k) { return k == Kind::seed || k == Kind::pristine_moving; }
+inline bool is_pristine(Kind k) { return k == Kind::pristine_at_rest || k == Kind::pristine_moving; }
+
 template <int D>
 struct Classified {
   std::vector<Kind> kind;
@@ -181,7 +187,7 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     if (pristine) c.kind[a] = at_rest ? Kind::pristine_at_rest : Kind::pristine_moving;
     else if (shock_band || burn_band) c.kind[a] = Kind::seed;
     else c.kind[a] = quiet ? Kind::quiet : Kind::disturbed;
-    c.seeds += c.kind[a] == Kind::seed || c.kind[a] == Kind::pristine_moving;
+    c.seeds += draws_band(c.kind[a]);
     const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
     c.level[a] = std::clamp(static_cast<int>(std::lround(std::log2(s.spacing(0) / own))), 0, s.levels);
   }
@@ -192,7 +198,7 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
 // lead where the leaf holds pristine material. The lead is for what the shock will run into
 // before the next regularisation, and only pristine material lies ahead of it; toward
 // released or burnt material behind, the band needs only the kernels' reach. A seed's lead is
-// either one distance for all (reach = lead: the same distance all round), or `travel` times
+// either one distance for all (the same all round), or `travel` times
 // its own signal speed (c + |v|), plus a margin: a shock runs slower than the sound behind it
 // (c + u_p behind > U_s), so the shocked seeds a few h behind its foot lead it, and a front
 // decayed far from the impact draws a shorter lead than the hot impact face. Each seed's ball
@@ -201,8 +207,8 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
 template <int D>
 class SeedBand {
  public:
-  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, double lead, double reach = -1)
-      : p_(p), lead_(lead), reach_(reach < 0 ? lead : std::min(reach, lead)) {
+  // One distance all round.
+  SeedBand(const sph::ParticleSet<D>& p, const Classified<D>& c, double lead) : p_(p), lead_(lead), reach_(lead) {
     hash(c);
   }
 
@@ -214,7 +220,7 @@ class SeedBand {
     hash(c);
     own_lead_.assign(p.n_real, lead_);
     for (std::size_t a = 0; a < p.n_real; ++a)
-      if (is_seed(c.kind[a])) own_lead_[a] = std::min(lead_, travel * signal[a] + margin);
+      if (draws_band(c.kind[a])) own_lead_[a] = std::min(lead_, travel * signal[a] + margin);
   }
 
   // What this rank's particles say of a leaf: {a seed within its reach, a seed within its
@@ -226,8 +232,8 @@ class SeedBand {
     const bool reach = any_within(seeds_, leaf, reach_, [this](std::uint32_t) { return reach_; });
     if (reach || reach_ >= lead_) return {reach, reach, false};
     const bool pristine = any_within(pristine_, leaf, 0.0, [](std::uint32_t) { return 0.0; });
-    const bool lead = own_lead_.empty() ? any_within(seeds_, leaf, lead_, [this](std::uint32_t) { return lead_; })
-                                        : any_within(seeds_, leaf, lead_, [this](std::uint32_t a) { return own_lead_[a]; });
+    const bool lead =
+        any_within(seeds_, leaf, lead_, [this](std::uint32_t a) { return own_lead_.empty() ? lead_ : own_lead_[a]; });
     return {false, lead, pristine};
   }
   static bool in_band(const Parts& q) { return q[0] || (q[1] && q[2]); }
@@ -244,13 +250,11 @@ class SeedBand {
     std::unordered_map<long, std::vector<std::uint32_t>> cells;
   };
 
-  static bool is_seed(Kind k) { return k == Kind::seed || k == Kind::pristine_moving; }
-
   void hash(const Classified<D>& c) {
     for (std::size_t a = 0; a < p_.n_real; ++a) {
       const Kind k = c.kind[a];
-      if (is_seed(k)) seeds_.cells[key(cell_of(p_.x[a], lead_))].push_back(static_cast<std::uint32_t>(a));
-      if (reach_ < lead_ && (k == Kind::pristine_at_rest || k == Kind::pristine_moving))
+      if (draws_band(k)) seeds_.cells[key(cell_of(p_.x[a], lead_))].push_back(static_cast<std::uint32_t>(a));
+      if (reach_ < lead_ && is_pristine(k))
         pristine_.cells[key(cell_of(p_.x[a], reach_))].push_back(static_cast<std::uint32_t>(a));
     }
   }
@@ -413,7 +417,7 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
       if (c.level[a] != level) mismatch[k] = 1.0;
-      const bool pristine = c.kind[a] == Kind::pristine_at_rest || c.kind[a] == Kind::pristine_moving;
+      const bool pristine = is_pristine(c.kind[a]);
       const bool may = c.level[a] < level ? pristine : c.level[a] > level ? pristine || c.kind[a] == Kind::quiet : true;
       if (!s.remap_all && !may) allowed[k] = 0.0;
       stranded += !pristine && c.level[a] < level;

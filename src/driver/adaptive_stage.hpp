@@ -95,7 +95,7 @@ struct AdaptiveRegularisation : Stage<D> {
       parts = [this](const grid::Leaf<D>& leaf) {
         for (int d = 1; d < D; ++d)
           if (leaf.lo[d] + leaf.size <= -zone_half_width || leaf.lo[d] >= zone_half_width) return Parts{};
-        return Parts{true, true, false};
+        return Parts{true, false, false};  // in the zone: "within reach"
       };
     const std::function<bool(const Parts&)> in_band = coupling::SeedBand<D>::in_band;
     const parallel::Comm& comm = sim.comm();
@@ -191,8 +191,7 @@ struct AdaptiveRegularisation : Stage<D> {
     for (std::size_t a = 0; a < p.n_real; ++a) {
       h_min = std::min(h_min, p.h[a]);
       signal[a] = p.c[a] + p.v[a].norm();
-      if (c.kind[a] == coupling::Kind::seed || c.kind[a] == coupling::Kind::pristine_moving)
-        fastest = std::max(fastest, signal[a]);
+      if (coupling::draws_band(c.kind[a])) fastest = std::max(fastest, signal[a]);
     }
     fastest = sim.comm().max(fastest);
     h_min = sim.comm().min(h_min);
