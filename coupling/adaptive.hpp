@@ -17,11 +17,10 @@
 //   compressing: released. Released explosive does not ignite (ignition needs rho / rho0 >
 //   1 + a, far above such a pressure) and grows at most G1 P^y (0.37 /us at 1 GPa for
 //   HNS-IV). The flyer is never released: a thin body coarsened to leaves as deep as itself
-//   leaves their lattices no site inside it. Burnt products coarsened behind a 1D
-//   detonation grew velocity and mass noise at the coarse side until a particle's state
-//   went unphysical (5 of 6 runs of
-//   examples/1d/flyer_reactive.toml at d/dx = 20-80, 2.3 and 2.8 km/s; none with them
-//   left alone): they are disturbed unless coarsen_burnt is set;
+//   leaves their lattices no site inside it. Burnt products are disturbed unless
+//   coarsen_burnt is set: coarsened behind a 1D detonation (examples/1d/flyer_reactive.toml,
+//   d/dx = 20-80) they carry the Taylor wave's pressure with a noise of tens of percent
+//   (bench/RESULTS.md, "Burnt products left alone");
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
 //   about to strike). The seeds are the union of the shock band (where a shock indicator is
 //   set, only where -h div v / c exceeds it), the burn band (burning, F_low < F < F_high; or,
@@ -135,7 +134,8 @@ inline bool is_pristine(Kind k) { return k == Kind::pristine_at_rest || k == Kin
 template <int D>
 struct Classified {
   std::vector<Kind> kind;
-  std::vector<int> level;  // the level of each particle's own spacing (m / rho0)^(1/D)
+  // The level of each particle's own spacing: (m / rho)^(1/D) if quiet, else (m / rho0)^(1/D).
+  std::vector<int> level;
   std::size_t seeds = 0;
 };
 
@@ -188,7 +188,14 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     else if (shock_band || burn_band) c.kind[a] = Kind::seed;
     else c.kind[a] = quiet ? Kind::quiet : Kind::disturbed;
     c.seeds += draws_band(c.kind[a]);
-    const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
+    // Quiet material is remapped by what it is now: a remap puts its new particles at the
+    // leaf's spacing in the current configuration, masses rho s^D, so their own spacing is
+    // the leaf's only by (m / rho)^(1/D). By m / rho0 products coarsened at rho != rho0 read
+    // as another level at every regularisation and were remapped again and again, each time
+    // off their neighbours' positions, until a state went unphysical (bench/RESULTS.md,
+    // "Burnt products left alone"). Everything else is counted by its mass: only pristine
+    // material (rho = rho0, where the two agree) is ever remapped among it.
+    const double own = std::pow(p.m[a] / (c.kind[a] == Kind::quiet ? p.rho[a] : ps.rho[k]), 1.0 / D);
     c.level[a] = std::clamp(static_cast<int>(std::lround(std::log2(s.spacing(0) / own))), 0, s.levels);
   }
   return c;

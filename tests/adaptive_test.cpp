@@ -112,6 +112,25 @@ TEST(Adaptive, ParticlesAreClassifiedByTheirState) {
   EXPECT_EQ(c.level[0], 3);  // the finest spacing's own level
 }
 
+// A remap puts quiet material at its leaf's spacing s in the current configuration, masses
+// rho s^D: such a particle is at the leaf's level by its own volume m / rho, whatever rho.
+// By m / rho0 products remapped at rho = 1.9 rho0 read as one level coarser (log2 1.9 =
+// 0.93) and were remapped again at every regularisation. A seed is still counted by its
+// mass (it is never remapped; only the stranded count reads its level).
+TEST(Adaptive, QuietMaterialIsAtTheLevelOfItsOwnVolume) {
+  auto p = burning_state();
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    if (p.x[a][0] >= 5.0) continue;
+    p.rho[a] = 1.9;
+    p.m[a] = 1.9 * 2e-3;  // as if remapped onto the lattice of spacing 2e-3 (level 2)
+  }
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), settings_1d());
+  ASSERT_EQ(c.kind[1000], coupling::Kind::quiet);
+  EXPECT_EQ(c.level[1000], 2);
+  ASSERT_EQ(c.kind[3000], coupling::Kind::seed);
+  EXPECT_EQ(c.level[3000], 1);  // m / rho0 = 3.8e-3: log2(8e-3 / 3.8e-3) = 1.07
+}
+
 TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {
   const auto p = burning_state();
   const auto s = settings_1d();

@@ -165,7 +165,8 @@ std::vector<KeySpec> make_schema() {
   s.push_back({"resolution.coarsen_burnt", Type::boolean, std::nullopt, false, 0, 0, false, {},
                "ahead: true: fully burnt products (F >= resolution.burn_high) are quiet and may be "
                "coarsened; unset or false: they keep their resolution (coarsened behind a 1D "
-               "detonation they grew noise until a state went unphysical: bench/RESULTS.md)"});
+               "detonation they carry the Taylor wave's pressure with a noise of tens of "
+               "percent: bench/RESULTS.md)"});
   s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
                "grid, ahead: material with F above it is burning (never quiet) until F "
                "reaches resolution.burn_high; unset: 1e-4"});
