@@ -388,7 +388,10 @@ RunOutcome run_scene(const deck::Deck& deck, const RunConfig& cfg, const std::st
   } catch (const std::bad_alloc&) {
     fail(fmt::format("out of memory at step {}, t = {:.6g} us (ignis info estimates a deck's "
                      "memory)", sim.steps(), sim.time()));
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {
+    // Any other failure inside the loop (a regularisation's transfer that finds no site for
+    // a material throws std::invalid_argument) still ends in summary.json and the last
+    // snapshot of the state before it.
     fail(fmt::format("{} (step {})", e.what(), sim.steps()));
   }
   // The signal one rank got is every rank's (a launcher may deliver it to some only).
