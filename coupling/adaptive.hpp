@@ -18,9 +18,8 @@
 //   1 + a, far above such a pressure) and grows at most G1 P^y (0.37 /us at 1 GPa for
 //   HNS-IV). The flyer is never released: a thin body coarsened to leaves as deep as itself
 //   leaves their lattices no site inside it. Burnt products are disturbed unless
-//   coarsen_burnt is set: coarsened behind a 1D detonation (examples/1d/flyer_reactive.toml,
-//   d/dx = 20-80) they carry the Taylor wave's pressure with a noise of tens of percent
-//   (bench/RESULTS.md, "Burnt products left alone");
+//   coarsen_burnt is set (coarsened behind a 1D detonation they carry the Taylor wave's
+//   pressure within a few percent, not to standard SPH's 0.3 %: bench/RESULTS.md);
 // - a seed otherwise (shocked, burning, compressed, or a pristine body in motion: a flyer
 //   about to strike). The seeds are the union of the shock band (where a shock indicator is
 //   set, only where -h div v / c exceeds it), the burn band (burning, F_low < F < F_high; or,
@@ -37,7 +36,10 @@
 // Which leaves are remapped: all of them (section 6.1.1's mode d, the report's
 // regularisation), or (ignis's mode e) only those whose particles' spacing differs from the
 // leaf's where every particle may go the leaf's way: refined only if pristine (exact),
-// coarsened only if pristine or quiet. No shocked or burning particle is ever remapped, and
+// coarsened only if pristine or quiet. Pristine material goes onto the leaf's lattice (it is
+// at rest on the scene's lattice, so the remap is exact); quiet material, which moves, is
+// merged by the cells of its initial positions (merged_by_initial_cell), one process only.
+// No shocked or burning particle is ever remapped, and
 // released material is never refined again (a released Kapton flyer coarsened and refined
 // as waves crossed it grew a tensile instability at the seam, 1D, 200 um at 1.5 km/s).
 //
@@ -54,6 +56,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -134,8 +137,7 @@ inline bool is_pristine(Kind k) { return k == Kind::pristine_at_rest || k == Kin
 template <int D>
 struct Classified {
   std::vector<Kind> kind;
-  // The level of each particle's own spacing: (m / rho)^(1/D) if quiet, else (m / rho0)^(1/D).
-  std::vector<int> level;
+  std::vector<int> level;  // the level of each particle's own spacing (m / rho0)^(1/D)
   std::size_t seeds = 0;
 };
 
@@ -188,14 +190,11 @@ Classified<D> classify(const sph::ParticleSet<D>& p, const PristineState& ps, co
     else if (shock_band || burn_band) c.kind[a] = Kind::seed;
     else c.kind[a] = quiet ? Kind::quiet : Kind::disturbed;
     c.seeds += draws_band(c.kind[a]);
-    // Quiet material is remapped by what it is now: a remap puts its new particles at the
-    // leaf's spacing in the current configuration, masses rho s^D, so their own spacing is
-    // the leaf's only by (m / rho)^(1/D). By m / rho0 products coarsened at rho != rho0 read
-    // as another level at every regularisation and were remapped again and again, each time
-    // off their neighbours' positions, until a state went unphysical (bench/RESULTS.md,
-    // "Burnt products left alone"). Everything else is counted by its mass: only pristine
-    // material (rho = rho0, where the two agree) is ever remapped among it.
-    const double own = std::pow(p.m[a] / (c.kind[a] == Kind::quiet ? p.rho[a] : ps.rho[k]), 1.0 / D);
+    // By mass: a merger of quiet material is exactly 2^D of the finer level's masses. (A
+    // lattice's masses are rho s^D: products put on one at rho != rho0 read as another level
+    // at every regularisation and were remapped again and again, until a state went
+    // unphysical; bench/RESULTS.md, "Burnt products left alone".)
+    const double own = std::pow(p.m[a] / ps.rho[k], 1.0 / D);
     c.level[a] = std::clamp(static_cast<int>(std::lround(std::log2(s.spacing(0) / own))), 0, s.levels);
   }
   return c;
@@ -401,6 +400,53 @@ struct AdaptReport {
   std::vector<std::uint32_t> kept;
 };
 
+// Quiet material in motion coarsened by merging: the old particles of each leaf whose
+// initial positions x0 fall in one cell of the leaf's lattice (spacing `step[i]` for old
+// particle i) become one particle, at their centre of mass, with their summed mass,
+// momentum, energy, m F and volume (apply_weights with weights 1). Their cells tile the
+// space they fill, so the merged one's volume is that space's: a lattice laid over moving
+// material instead is out of register with the kept particles beside it (its sites at the
+// leaf's box, theirs where the flow took them), and the sites at the seam took their
+// neighbours' space as well as their own (1D: masses 1.5 times the others', the Taylor wave
+// behind a detonation carried a pressure noise of 10-20 %). x0 is a Lagrangian coordinate
+// (the lattice's sites for the material the scene placed or a pristine remap refined; the
+// centroid of the members' for a merged particle), so a complete cell's members are exactly
+// 2^D of the finer level's and the merged mass is the coarser level's.
+template <int D>
+sph::ParticleSet<D> merged_by_initial_cell(const sph::ParticleSet<D>& old, const std::vector<std::uint32_t>& leaf_of,
+                                           const std::vector<double>& step, double h_over_dx,
+                                           std::uint64_t& numbered, TransferReport& report) {
+  std::map<std::array<long, D + 2>, std::uint32_t> group;
+  std::vector<Weight> pairs;
+  sph::ParticleSet<D> fresh;
+  std::vector<sph::Vec<D>> centre;
+  std::vector<double> mass;
+  for (std::uint32_t a = 0; a < old.n_real; ++a) {
+    std::array<long, D + 2> key;
+    key[0] = leaf_of[a];
+    key[1] = old.material[a];
+    for (int d = 0; d < D; ++d) key[2 + d] = static_cast<long>(std::floor(old.x0[a][d] / step[a]));
+    auto [it, added] = group.try_emplace(key, static_cast<std::uint32_t>(centre.size()));
+    if (added) {
+      centre.push_back(sph::Vec<D>::Zero());
+      mass.push_back(0.0);
+      const std::size_t j = fresh.size();
+      fresh.resize_storage(j + 1);
+      fresh.h[j] = h_over_dx * step[a];
+      fresh.material[j] = old.material[a];
+      fresh.id[j] = numbered++;
+    }
+    centre[it->second] += old.m[a] * old.x[a];
+    mass[it->second] += old.m[a];
+    pairs.push_back({a, static_cast<std::int64_t>(it->second), 1.0});
+  }
+  for (std::size_t j = 0; j < fresh.size(); ++j) fresh.x[j] = centre[j] / mass[j];
+  fresh.n_real = fresh.size();
+  prepare_new_set(old, fresh);
+  apply_weights<D>(old, fresh, pairs, report, true);
+  return fresh;
+}
+
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
 // particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
 // was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
@@ -491,14 +537,28 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   comm.max(filled);
   for (std::size_t k = 0; k < f.size(); ++k) r.filled += filled[k] > 0 && remap[k] == 0;
   remap = std::move(filled);
-  std::vector<std::uint32_t> kept, remapped, remapped_leaves;
+  auto step_of = [&](std::size_t k) {
+    const double size = f.leaf(k).size;
+    const int n = spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(size / spacing[k])));
+    return size / n;
+  };
+  // Quiet material is merged (merged_by_initial_cell), one process only: a cell's members
+  // may lie on two ranks, and the halo's kinds are not known here.
+  const bool merge_quiet = !share.owns;
+  std::vector<std::uint32_t> kept, remapped, remapped_leaves, merged, merged_leaf;
   for (std::size_t k = 0; k < f.size(); ++k) {
-    auto& to = remap[k] > 0 ? remapped : kept;
-    for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) to.push_back(bins.order[i]);
+    for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
+      const std::uint32_t a = bins.order[i];
+      if (remap[k] == 0) kept.push_back(a);
+      else if (merge_quiet && c.kind[a] == Kind::quiet) {
+        merged.push_back(a);
+        merged_leaf.push_back(static_cast<std::uint32_t>(k));
+      } else remapped.push_back(a);
+    }
     if (remap[k] > 0) remapped_leaves.push_back(static_cast<std::uint32_t>(k));
   }
   r.remapped_leaves = remapped_leaves.size();
-  r.remapped = static_cast<std::size_t>(comm.sum(static_cast<long>(remapped.size())));
+  r.remapped = static_cast<std::size_t>(comm.sum(static_cast<long>(remapped.size() + merged.size())));
   if (r.remapped == 0) {
     r.after = r.before;
     return r;
@@ -531,8 +591,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   std::uint64_t numbered = p.next_id;
   for (std::uint32_t k : remapped_leaves) {
     const auto& leaf = f.leaf(k);
-    const int n = spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(leaf.size / spacing[k])));
-    const double step = leaf.size / n;
+    const double step = step_of(k);
+    const int n = static_cast<int>(std::lround(leaf.size / step));
     long sites = 1;
     for (int d = 0; d < D; ++d) sites *= n;
     const std::uint64_t first_id = numbered;
@@ -557,11 +617,20 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     }
   }
   fresh.n_real = fresh.size();
-  fresh.next_id = numbered;
   if (old.n_real > 0) r.transfer = transfer_by_overlap<D>(old, fresh, cells, own_old, true);
-  r.created = fresh.n_real;
   keep_own_sites(share, old, own_old, fresh, r.transfer);
-  if (share.owns) r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));
+  if (!merged.empty()) {
+    std::vector<double> merge_step(merged.size());
+    for (std::size_t i = 0; i < merged.size(); ++i) merge_step[i] = step_of(merged_leaf[i]);
+    const sph::ParticleSet<D> quiet = sph::subset(p, merged);
+    TransferReport merge_report;
+    sph::ParticleSet<D> joined = merged_by_initial_cell(quiet, merged_leaf, merge_step, s.h_over_dx, numbered, merge_report);
+    r.transfer.kinetic_to_heat += merge_report.kinetic_to_heat;
+    if (fresh.n_real == 0) fresh = std::move(joined);
+    else sph::append(fresh, joined);
+  }
+  fresh.next_id = numbered;
+  r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));
   p = sph::subset(p, kept);
   sph::append(p, fresh);
   r.after = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,6 +77,51 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
       r.R_tensile[a] = artificial_stress<D>(sigma, prm.tensile.epsilon);
     }
   }
+}
+
+// 1 / each side's half moment of every particle (SphParams::moment_by_side; 1D): over the
+// neighbours on that side, -sum V_b r_ab^2 F_ab with h_ab the pair's mean, where a neighbour
+// is of another level (its mass more than sqrt 2 times larger or smaller: a seam) and
+// material fills the side (sum V_b W_ab plus half of the particle's own V_a W(0) at least
+// 0.45); elsewhere 1 / the lattice's moment, as without sides. Measured everywhere, the sides
+// changed the flyer's free back face: the first particles inside it took larger forces as it
+// expanded, and released Kapton went to c^2 < 0 in five of six 1D reactive runs. The halo's from
+// their owners, the images' from their origins (a mirror's sides swapped).
+template <int D>
+void side_moments(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
+                  Halo<D>* halo = nullptr) {
+  const std::size_t n = p.n_real;
+  for (auto& v : r.inv_moment_side) v.resize(p.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    double M[2] = {0, 0}, Z[2] = {0, 0};
+    bool seam = false;
+    for (std::uint32_t k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const std::uint32_t b = nl.index[k];
+      seam = seam || p.m[b] > std::numbers::sqrt2 * p.m[a] || p.m[a] > std::numbers::sqrt2 * p.m[b];
+      const double dx = p.x[b][0] - p.x[a][0];
+      const double dist = std::abs(dx);
+      const auto [W, F] = Wendland<D>::value_and_gradient(dist, 0.5 * (p.h[a] + p.h[b]));
+      const int side = dx > 0 ? 1 : 0;
+      const double V = p.m[b] / p.rho[b];
+      M[side] -= V * dist * dist * F;
+      Z[side] += V * W;
+    }
+    const double V_a = p.m[a] / p.rho[a];
+    const double own = 0.5 * V_a * Wendland<D>::value(0.0, p.h[a]);
+    const double lattice = 1.0 / lattice_moment_1d(std::max(p.h[a] / V_a, 1.0));
+    for (int s = 0; s < 2; ++s)
+      r.inv_moment_side[s][a] = seam && Z[s] + own >= 0.45 && M[s] > 0 ? 0.5 / M[s] : lattice;
+  }
+  for (auto& v : r.inv_moment_side) refresh_halo(halo, v, n);
+  for (std::size_t k = p.n_halo; k < p.n_ghost(); ++k) {
+    const std::size_t o = p.origin[k];
+    const bool mirrored = p.image[k].flip[0] < 0;
+    const double lower = r.inv_moment_side[0][o], upper = r.inv_moment_side[1][o];
+    r.inv_moment_side[0][n + k] = mirrored ? upper : lower;
+    r.inv_moment_side[1][n + k] = mirrored ? lower : upper;
+  }
+  r.sides_ready = true;
 }
 
 // The flags of the optional pair terms, fixed for one evaluation: the pair loop is compiled
@@ -150,6 +196,7 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
   const double inv_W_ref = T.tensile ? pair::tensile_reference<D>(prm.tensile.h_over_dx) : 0.0;
   const bool own_work = prm.own_work;
   const bool moment = D == 1 && prm.moment_correction;
+  const bool by_side = moment && prm.moment_by_side;
   const auto expansion = prm.dissipation.expansion;
   const double expansion_F = prm.dissipation.expansion_F;
   const double* F_burn = p.F.empty() ? nullptr : p.F.data();
@@ -176,7 +223,12 @@ void pair_loop(const ParticleSet<D>& p, const NeighbourList& nl, const SphParams
       const double dist = std::sqrt(r2);
       const double inv_dist = 1.0 / dist;
       auto [W, F] = K::value_and_gradient(dist, h_ab);  // grad_a W_ab = rab * F
-      if (moment) F *= 0.5 * (r.inv_moment[a] + r.inv_moment[b]);
+      if (by_side) {
+        const int toward_b = p.x[b][0] > p.x[a][0] ? 1 : 0;
+        F *= 0.5 * (r.inv_moment_side[toward_b][a] + r.inv_moment_side[1 - toward_b][b]);
+      } else if (moment) {
+        F *= 0.5 * (r.inv_moment[a] + r.inv_moment[b]);
+      }
       const Vec<D> vab = p.v[a] - p.v[b];
       const double vdotr = vab.dot(rab);
       const double rho_ab = 0.5 * (p.rho[a] + p.rho[b]);
@@ -283,9 +335,11 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
                    Rates<D>& r, const std::uint8_t* skip = nullptr, bool gradients_ready = false) {
   r.resize(p.n_real, p.size(), nl.entries(), p.has_strength());
   particle_factors(p, prm, r);
+  if (D == 1 && prm.moment_correction && prm.moment_by_side && !r.sides_ready) side_moments(p, nl, r);
   if (prm.dissipation.reconstruct && !gradients_ready) velocity_gradients(p, nl, r, skip, true);
   with_pair_terms(pair_terms_of(p, prm),
                   [&]<PairTerms T>() { pair_loop<D, T>(p, nl, prm, r, skip); });
+  r.sides_ready = false;
 }
 
 // The heating rate of pair forces g (entries of `nl`) if the particles moved with velocities

@@ -113,6 +113,18 @@ struct SphParams {
   // expanded to half its spacing at h = 2 dx) it keeps q = 1's 1 / 0.9375. The velocity
   // gradient of the Cullen-Dehnen switch and the reconstruction is not corrected.
   bool moment_correction = true;
+  // 1D, with the moment corrected: each side of a particle (toward smaller and larger x)
+  // divided by its own half moment -sum_side V_b r_ab^2 F_ab where material fills that side
+  // (sum_side V_b W_ab plus half the particle's own share at least 0.45; elsewhere, at a
+  // free surface, the lattice's moment as above), and a pair by the mean of a's side facing
+  // b and b's side facing a, pair-symmetric as before. At a seam of resolution the lattice's
+  // moment is off: the divergence of a linear flow across spacings 1 : 2 at h = 1.5 dx comes
+  // out 1.09, 1.20, 1.03 of the true one on the three fine particles next to it and 0.95,
+  // 0.88 on the two coarse ones; by sides 1.04, 1.07, 0.97 and 0.97, 0.94. Coarsened material
+  // in motion drifted 5-10 % in density at such seams (bench/RESULTS.md). On a uniform
+  // lattice it is the lattice's moment. (Each particle's own side alone would be exact but
+  // not pair-symmetric; symmetric factors balanced to exactness converge slowly.)
+  bool moment_by_side = false;
   DissipationParams dissipation;
   std::vector<MaterialProps> materials;  // by material index
   TensileCorrection tensile;

@@ -112,6 +112,14 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
   add_test(NAME open_domain_restart_over_ranks
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR}
                    ${PROJECT_SOURCE_DIR}/tests/decks/open_domain_2d.toml 2)
+  # Quiet material is merged by the cells of its initial positions, whose particles may lie on
+  # two ranks: a distributed run refuses it before it starts (exit 64, the key named).
+  add_test(NAME quiet_material_refused_over_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:ignis> run
+                   ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml --overwrite --out ${CMAKE_CURRENT_BINARY_DIR}/quiet_refused
+                   --set resolution.mode=ahead --set resolution.coarsen_burnt=true)
+  set_tests_properties(quiet_material_refused_over_ranks PROPERTIES WILL_FAIL FALSE
+                       PASS_REGULAR_EXPRESSION "coarsens no quiet material \\(resolution.coarsen_burnt" PROCESSORS 2)
   set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks open_domain_over_ranks
                        open_domain_over_ranks_3d open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()

@@ -112,23 +112,48 @@ TEST(Adaptive, ParticlesAreClassifiedByTheirState) {
   EXPECT_EQ(c.level[0], 3);  // the finest spacing's own level
 }
 
-// A remap puts quiet material at its leaf's spacing s in the current configuration, masses
-// rho s^D: such a particle is at the leaf's level by its own volume m / rho, whatever rho.
-// By m / rho0 products remapped at rho = 1.9 rho0 read as one level coarser (log2 1.9 =
-// 0.93) and were remapped again at every regularisation. A seed is still counted by its
-// mass (it is never remapped; only the stranded count reads its level).
-TEST(Adaptive, QuietMaterialIsAtTheLevelOfItsOwnVolume) {
+// Quiet material in motion is coarsened by merging, not onto a lattice: the burnt products
+// of burning_state moved 0.3 of a spacing off their initial positions, with a velocity and
+// energy that vary along them. Each coarse particle below x = 1 (the coarsest level, 8 fine
+// spacings) is the merger of the 8 whose initial positions share its cell: their mass,
+// momentum and energy, at their centre of mass (the cell's centre moved as they did), with
+// their volume, so that the merged particles tile the space the old ones filled. A lattice
+// at the leaves' boxes would have put the sites 0.3 spacings off the material.
+TEST(Adaptive, QuietMaterialInMotionIsMergedByTheCellsOfItsInitialPositions) {
   auto p = burning_state();
   for (std::size_t a = 0; a < p.n_real; ++a) {
-    if (p.x[a][0] >= 5.0) continue;
-    p.rho[a] = 1.9;
-    p.m[a] = 1.9 * 2e-3;  // as if remapped onto the lattice of spacing 2e-3 (level 2)
+    if (p.x[a][0] >= 2.0) continue;
+    p.v[a][0] = 0.3 + 0.1 * p.x0[a][0];
+    p.e[a] = 0.7 + 0.05 * p.x0[a][0];
+    p.x[a][0] += 0.3e-3;
   }
-  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), settings_1d());
-  ASSERT_EQ(c.kind[1000], coupling::Kind::quiet);
-  EXPECT_EQ(c.level[1000], 2);
-  ASSERT_EQ(c.kind[3000], coupling::Kind::seed);
-  EXPECT_EQ(c.level[3000], 1);  // m / rho0 = 3.8e-3: log2(8e-3 / 3.8e-3) = 1.07
+  const auto s = settings_1d();
+  const auto before = totals(p);
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  const auto r = coupling::regularise_on<1>(f, p, c, s);
+  EXPECT_GT(r.remapped, 0u);
+  expect_conserved<1>(before, totals(p), before.energy);
+  std::size_t merged = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    const double x0 = p.x0[a][0];
+    if (x0 >= 1.0) continue;
+    ++merged;
+    const double cell = 8e-3, centre = (std::floor(x0 / cell) + 0.5) * cell;
+    EXPECT_NEAR(x0, centre, 1e-12) << "particle at " << p.x[a][0];
+    EXPECT_NEAR(p.x[a][0], centre + 0.3e-3, 1e-12);
+    EXPECT_NEAR(p.m[a], 8 * 1.4e-3, 1e-15);
+    EXPECT_NEAR(p.rho[a], 1.4, 1e-12);  // the members' mass over their volume
+    EXPECT_NEAR(p.v[a][0], 0.3 + 0.1 * centre, 1e-12);  // the mean of a linear field
+    EXPECT_DOUBLE_EQ(p.h[a], 2 * cell);
+  }
+  EXPECT_EQ(merged, 125u);  // [0, 1) in cells of 8e-3
+  // Done again on the result, nothing changes: merged material is at its leaf's level.
+  const auto c2 = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band2(p, c2, s.lead);
+  const auto f2 = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band2.near(l); });
+  EXPECT_EQ(coupling::regularise_on<1>(f2, p, c2, s).remapped, 0u);
 }
 
 TEST(Adaptive, TheForestIsFineWithinTheLeadOfTheSeedsAndCoarseElsewhere) {

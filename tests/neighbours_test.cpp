@@ -212,3 +212,62 @@ TEST(Rates, MomentCorrectionMakesTheDivergenceOfALinearFlowExact1D) {
       ASSERT_NEAR(r.dlnrho[a], expected, 1e-12) << "particle " << a << (corrected ? ", corrected" : "");
   }
 }
+
+// A 1D lattice with a seam of resolution: spacing dx below x = 0, 2 dx above, h = 1.5 times
+// each particle's own spacing, rho = 1.6 everywhere, v = k x. The continuity equation's
+// divergence against the exact k, from a sum over the same lattice (/usr/bin/python3 with
+// the Wendland kernel, bench/RESULTS.md): with the lattice's moment 1.09, 1.20, 1.03 on the
+// three fine particles next to the seam and 0.95, 0.88 on the two coarse ones; by sides
+// (SphParams::moment_by_side) 1.04, 1.07, 0.97 and 0.97, 0.94. Away from the seam both are
+// exact to round-off, and by sides the pair forces stay exact negatives.
+TEST(Rates, ByItsSidesTheDivergenceAcrossASeamOfResolutionIsCloser1D) {
+  const double dx = 0.005, k = 0.7;
+  ParticleSet<1> p;
+  for (int i = -40; i < 60; ++i) {
+    const bool fine = i < 0;
+    const double x = fine ? (i + 0.5) * dx : (2 * i + 1.0) * dx;
+    const double spacing = fine ? dx : 2 * dx;
+    const std::size_t a = p.size();
+    p.resize(a + 1);
+    p.x[a][0] = x;
+    p.v[a][0] = k * x;
+    p.rho[a] = 1.6;
+    p.m[a] = 1.6 * spacing;
+    p.h[a] = 1.5 * spacing;
+    p.e[a] = 1.0;
+    p.P[a] = 1.0 + x;  // a pressure gradient, so that the forces do not cancel by symmetry
+    p.c[a] = 1.0;
+  }
+  p.n_real = p.size();
+  SphParams prm;
+  prm.materials.resize(1);
+  NeighbourSearch<1> s;
+  NeighbourList nl;
+  build_neighbours(p, s, nl);
+  auto divergence = [&](bool by_side) {
+    prm.moment_by_side = by_side;
+    Rates<1> r;
+    compute_rates(p, nl, prm, r);
+    std::vector<double> d(p.n_real);
+    for (std::size_t a = 0; a < p.n_real; ++a) d[a] = -r.dlnrho[a] / k;
+    double momentum = 0, scale = 0;
+    for (std::size_t a = 0; a < p.n_real; ++a) {
+      momentum += p.m[a] * r.dv[a][0];
+      scale += std::abs(p.m[a] * r.dv[a][0]);
+    }
+    EXPECT_LT(std::abs(momentum), 1e-13 * scale) << (by_side ? "by sides" : "lattice");
+    return d;
+  };
+  const auto lattice = divergence(false), sides = divergence(true);
+  // Particles 37, 38, 39 are the fine ones next to the seam, 40 and 41 the coarse ones.
+  const double expected_lattice[] = {1.0896, 1.1991, 1.0341, 0.9499, 0.8781};
+  const double expected_sides[] = {1.0448, 1.0742, 0.9713, 0.9671, 0.9376};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(lattice[37 + i], expected_lattice[i], 1e-4) << "particle " << 37 + i;
+    EXPECT_NEAR(sides[37 + i], expected_sides[i], 1e-4) << "particle " << 37 + i;
+  }
+  for (std::size_t a : {10u, 30u, 50u, 80u}) {
+    EXPECT_NEAR(lattice[a], 1.0, 1e-12) << "particle " << a;
+    EXPECT_NEAR(sides[a], 1.0, 1e-12) << "particle " << a;
+  }
+}

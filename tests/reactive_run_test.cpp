@@ -136,9 +136,7 @@ TEST(Reaction, FrontRuleFindsWhereTheShockReachesTheDetonationSpeed) {
 // 0.69125 against 0.69625 mm, the 0.5 mm gauge's peak 17.358 against 17.361 GPa (0.02 %; 1 %
 // asserted). L_run moves in steps of 5 um on a perturbation of a few 1e-5: standard SPH
 // alone gives 0.69625 at 2.8 and 2.79995 km/s and 0.69125 at 2.80005 (mode ahead differs
-// from it by 1e-4 in the gauges), so two steps are asserted. Coarsening the burnt products
-// behind the detonation (resolution.coarsen_burnt = true) ended this run with an
-// unphysical state at 0.50 us.
+// from it by 1e-4 in the gauges), so two steps are asserted.
 TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
   double L_run[2], peak[2];
   for (int k = 0; k < 2; ++k) {
@@ -157,6 +155,55 @@ TEST(Reaction, AdaptiveRunCarriesADetonationToTheEnd) {
               L_run[0], peak[1], peak[0]);
   EXPECT_NEAR(L_run[1], L_run[0], 0.0101);
   EXPECT_NEAR(peak[1], peak[0], 0.01 * peak[0]);
+}
+
+// The same run with the burnt products coarsened behind the detonation
+// (resolution.coarsen_burnt = true: merged by the cells of their initial positions, the 1D
+// moment taken by sides at the seams). Each gauge from 0.5 mm on, from 1 ns after its peak
+// to the end, against standard SPH's sample by sample. Measured: L_run 0.69125 against
+// 0.69625 mm, peaks within 0.7 %, behind them 3.9 % rms of the peak at the worst gauge and
+// 6.0 % at most. Asserted: L_run within two steps, peaks within 2 %, behind them 6 % rms and
+// 10 % at most. Onto a lattice instead they were 6.5 % rms and 13.9 % at most, and at d/dx
+// = 40 to 80 the products' pressure jumped by 20-50 % from one particle to the next; before
+// their level was read right, this run ended with c^2 < 0 at 0.50 us.
+TEST(Reaction, CoarsenedProductsCarryTheTaylorWave) {
+  std::string dirs[2];
+  for (int k = 0; k < 2; ++k) {
+    dirs[k] = test::fresh_dir(k ? "reactive_coarsened" : "reactive_standard_tw");
+    std::vector<std::string> sets = {"resolution.d_over_dx=20", "flyer.velocity_km_s=2.8",
+                                     "gauges.positions_mm=[0.5, 0.7, 0.9, 1.5, 2.0]",
+                                     k ? "resolution.mode=ahead" : "resolution.mode=standard"};
+    if (k) sets.push_back("resolution.coarsen_burnt=true");
+    const auto out = test::run_deck(kReactiveDeck, sets, dirs[k]);
+    ASSERT_EQ(out.exit_code, 0) << out.exit;
+  }
+  EXPECT_NEAR(summary_of(dirs[1]).at("L_run_mm").number(), summary_of(dirs[0]).at("L_run_mm").number(), 0.0101);
+  const auto ref = diagnostics::read_gauges_csv(dirs[0] + "/gauges.csv");
+  const auto run = diagnostics::read_gauges_csv(dirs[1] + "/gauges.csv");
+  ASSERT_EQ(ref.names, run.names);
+  int compared = 0;
+  for (std::size_t g = 0; g < ref.P.size(); ++g) {
+    if (std::stod(ref.names[g]) < 0.5) continue;
+    const auto& a = ref.P[g];
+    const auto& b = run.P[g];
+    const std::size_t n = std::min(a.size(), b.size());
+    const std::size_t at_peak = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
+    const double peak = a[at_peak];
+    EXPECT_NEAR(*std::max_element(b.begin(), b.end()), peak, 0.02 * peak) << "gauge " << ref.names[g];
+    const double dt = ref.t[1] - ref.t[0];
+    double sum = 0, worst = 0;
+    std::size_t count = 0;
+    for (std::size_t i = at_peak + static_cast<std::size_t>(std::ceil(1e-3 / dt)); i < n; ++i, ++count) {
+      const double d = std::abs(a[i] - b[i]) / peak;
+      sum += d * d;
+      worst = std::max(worst, d);
+    }
+    if (count == 0) continue;
+    ++compared;
+    EXPECT_LT(std::sqrt(sum / count), 0.06) << "gauge " << ref.names[g];
+    EXPECT_LT(worst, 0.10) << "gauge " << ref.names[g];
+  }
+  EXPECT_GE(compared, 3);
 }
 
 TEST(Reaction, FailureToDetonateGivesNegativeIndicator) {

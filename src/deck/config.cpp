@@ -306,6 +306,9 @@ RunConfig make_config(const deck::Deck& d) {
   c.progress_interval_s = d.number("output.progress_interval_s");
   c.checkpoint_interval_s = d.number("output.checkpoint_interval_s");
   read_resolution_mode(d, c);
+  // Quiet material coarsened in motion puts seams of resolution into the flow.
+  c.sph.moment_by_side = d.has("sph.moment_by_side") ? d.boolean("sph.moment_by_side")
+                                                     : c.coarsen_burnt || c.quiet_pressure > 0;
   read_open_domain(d, c);
   c.threads = static_cast<int>(d.integer("threads"));
   c.parallel.imbalance = d.number("parallel.imbalance");

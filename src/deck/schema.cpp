@@ -164,9 +164,10 @@ std::vector<KeySpec> make_schema() {
                "unset: 1.5"});
   s.push_back({"resolution.coarsen_burnt", Type::boolean, std::nullopt, false, 0, 0, false, {},
                "ahead: true: fully burnt products (F >= resolution.burn_high) are quiet and may be "
-               "coarsened; unset or false: they keep their resolution (coarsened behind a 1D "
-               "detonation they carry the Taylor wave's pressure with a noise of tens of "
-               "percent: bench/RESULTS.md)"});
+               "coarsened, merged by the cells of their initial positions (one rank only); unset "
+               "or false: they keep their resolution (coarsened behind a 1D detonation they "
+               "carry the Taylor wave within 1-4 % rms of standard SPH at a quarter to a third "
+               "of its particle-steps: bench/RESULTS.md)"});
   s.push_back({"resolution.burn_low", Type::number, std::nullopt, false, 0, 1, false, {},
                "grid, ahead: material with F above it is burning (never quiet) until F "
                "reaches resolution.burn_high; unset: 1e-4"});
@@ -277,6 +278,12 @@ std::vector<KeySpec> make_schema() {
                       "1D: each pair's kernel gradient divided by its lattice moment at the "
                       "particles' own spacing (0.988 at h = 1.5 dx), so that waves run at c "
                       "(docs/physics.md); false: the report's kernel. No effect in 2D and 3D"));
+  s.push_back({"sph.moment_by_side", Type::boolean, std::nullopt, false, 0, 0, false, {},
+               "1D, with sph.moment_correction: each side of a particle divided by its own half "
+               "moment where material fills it: across a seam of resolution the divergence of a "
+               "linear flow is off by 7 % at most, not 20 % (spacings 1 : 2; bench/RESULTS.md); unset: true where quiet material "
+               "is coarsened in motion (resolution.coarsen_burnt, resolution.quiet_pressure_GPa), "
+               "else false"});
   s.push_back(boolean("sph.skip_rest", true,
                       "skip the particles still at rest among neighbours at rest, whose rates "
                       "are exactly zero (the result is bitwise the same; false: compute all)"));

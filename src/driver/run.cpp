@@ -96,6 +96,10 @@ void check_distributable(const RunConfig& cfg) {
   if (cfg.scene.dimension == 1)
     refuse("is 2D or 3D (a 1D run's 10^3-10^4 particles take seconds on one core; spread a 1D "
            "study's cases with ignis sweep --jobs or --launcher)");
+  if (cfg.coarsen_burnt || cfg.quiet_pressure > 0)
+    refuse("coarsens no quiet material (resolution.coarsen_burnt, resolution.quiet_pressure_GPa): "
+           "it is merged by the cells of its initial positions, and a cell's particles may lie "
+           "on two ranks");
 }
 
 // The decomposition's figures over the ranks, for the summary.
