@@ -146,7 +146,7 @@ std::vector<KeySpec> make_schema() {
                "grid, ahead: explosive not fully burnt, below this pressure in magnitude and "
                "not compressing, is released (quiet: it may be coarsened; never refined again; "
                "it grows at most G1 P^y, 0.37 /us at 1 GPa); the flyer never is; unset: 0, none "
-               "is (bench/RESULTS.md: at 1 GPa section 6.1.1 takes 3 % fewer particle-steps, and "
+               "is (bench/RESULTS.md: at 1 GPa section 6.1.1 takes 4 % fewer particle-steps, and "
                "released material a later wave reaches is left coarse)"});
   s.push_back({"resolution.shock_indicator", Type::number, std::nullopt, false, 0, 100, true, {},
                "grid, ahead: the shock band: unburnt material seeds the refined band only where "
