@@ -211,9 +211,8 @@ struct Rates {
   std::vector<double> P_over_rho2, volume;
   std::vector<double> inv_moment;  // 1 / the lattice moment (SphParams::moment_correction)
   // 1 / each side's half moment, toward smaller and larger x (SphParams::moment_by_side),
-  // for real and ghost particles; `sides_ready` while they are this evaluation's.
+  // for real and ghost particles.
   std::vector<double> inv_moment_side[2];
-  bool sides_ready = false;
   std::vector<double> spacing;  // the contact core's s_a (rates.hpp)
   std::vector<double> e_thermal;  // the energy conduction acts on (rates.hpp)
   std::vector<Tensor<D>> S_over_rho2, R_tensile;  // strength; Monaghan's R (2000)

@@ -79,17 +79,17 @@ void particle_factors(const ParticleSet<D>& p, const SphParams& prm, Rates<D>& r
   }
 }
 
-// 1 / each side's half moment of every particle (SphParams::moment_by_side; 1D): over the
+// 1 / each side's half moment of every particle (SphParams::moment_by_side; 1D; after
+// particle_factors, whose volumes and lattice moments it takes): over the
 // neighbours on that side, -sum V_b r_ab^2 F_ab with h_ab the pair's mean, where a neighbour
 // is of another level (its mass more than sqrt 2 times larger or smaller: a seam) and
 // material fills the side (sum V_b W_ab plus half of the particle's own V_a W(0) at least
 // 0.45); elsewhere 1 / the lattice's moment, as without sides. Measured everywhere, the sides
 // changed the flyer's free back face: the first particles inside it took larger forces as it
-// expanded, and released Kapton went to c^2 < 0 in five of six 1D reactive runs. The halo's from
-// their owners, the images' from their origins (a mirror's sides swapped).
+// expanded, and released Kapton went to c^2 < 0 in five of six 1D reactive runs. The images'
+// from their origins (a mirror's sides swapped); a 1D run has no halo (one rank).
 template <int D>
-void side_moments(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
-                  Halo<D>* halo = nullptr) {
+void side_moments(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r) {
   const std::size_t n = p.n_real;
   for (auto& v : r.inv_moment_side) v.resize(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
@@ -103,17 +103,13 @@ void side_moments(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
       const double dist = std::abs(dx);
       const auto [W, F] = Wendland<D>::value_and_gradient(dist, 0.5 * (p.h[a] + p.h[b]));
       const int side = dx > 0 ? 1 : 0;
-      const double V = p.m[b] / p.rho[b];
-      M[side] -= V * dist * dist * F;
-      Z[side] += V * W;
+      M[side] -= r.volume[b] * dist * dist * F;
+      Z[side] += r.volume[b] * W;
     }
-    const double V_a = p.m[a] / p.rho[a];
-    const double own = 0.5 * V_a * Wendland<D>::value(0.0, p.h[a]);
-    const double lattice = 1.0 / lattice_moment_1d(std::max(p.h[a] / V_a, 1.0));
+    const double own = 0.5 * r.volume[a] * Wendland<D>::value(0.0, p.h[a]);
     for (int s = 0; s < 2; ++s)
-      r.inv_moment_side[s][a] = seam && Z[s] + own >= 0.45 && M[s] > 0 ? 0.5 / M[s] : lattice;
+      r.inv_moment_side[s][a] = seam && Z[s] + own >= 0.45 && M[s] > 0 ? 0.5 / M[s] : r.inv_moment[a];
   }
-  for (auto& v : r.inv_moment_side) refresh_halo(halo, v, n);
   for (std::size_t k = p.n_halo; k < p.n_ghost(); ++k) {
     const std::size_t o = p.origin[k];
     const bool mirrored = p.image[k].flip[0] < 0;
@@ -121,7 +117,6 @@ void side_moments(const ParticleSet<D>& p, const NeighbourList& nl, Rates<D>& r,
     r.inv_moment_side[0][n + k] = mirrored ? upper : lower;
     r.inv_moment_side[1][n + k] = mirrored ? lower : upper;
   }
-  r.sides_ready = true;
 }
 
 // The flags of the optional pair terms, fixed for one evaluation: the pair loop is compiled
@@ -335,11 +330,10 @@ void compute_rates(const ParticleSet<D>& p, const NeighbourList& nl, const SphPa
                    Rates<D>& r, const std::uint8_t* skip = nullptr, bool gradients_ready = false) {
   r.resize(p.n_real, p.size(), nl.entries(), p.has_strength());
   particle_factors(p, prm, r);
-  if (D == 1 && prm.moment_correction && prm.moment_by_side && !r.sides_ready) side_moments(p, nl, r);
+  if (D == 1 && prm.moment_correction && prm.moment_by_side) side_moments(p, nl, r);
   if (prm.dissipation.reconstruct && !gradients_ready) velocity_gradients(p, nl, r, skip, true);
   with_pair_terms(pair_terms_of(p, prm),
                   [&]<PairTerms T>() { pair_loop<D, T>(p, nl, prm, r, skip); });
-  r.sides_ready = false;
 }
 
 // The heating rate of pair forces g (entries of `nl`) if the particles moved with velocities

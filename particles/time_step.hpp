@@ -153,7 +153,6 @@ void evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
       update_cullen_dehnen(p, w.rates, prm.dissipation, w.since_last_evaluation, w.halo);
   }
   w.since_last_evaluation = 0.0;
-  if (D == 1 && prm.moment_correction && prm.moment_by_side) side_moments(p, w.neighbours, w.rates, w.halo);
   compute_rates(p, w.neighbours, prm, w.rates, w.rest.mask(), gradients);
   // The Cullen-Dehnen switch keeps its own div v (the velocity gradient's trace); elsewhere
   // it is the continuity equation's, for the snapshots and the grid's shock band.
