@@ -408,7 +408,7 @@ struct AdaptReport {
 // material instead is out of register with the kept particles beside it (its sites at the
 // leaf's box, theirs where the flow took them), and the sites at the seam took their
 // neighbours' space as well as their own (1D: masses 1.5 times the others', the Taylor wave
-// behind a detonation carried a pressure noise of 10-20 %). x0 is a Lagrangian coordinate
+// behind a detonation carried a pressure noise of 18-28 % rms). x0 is a Lagrangian coordinate
 // (the lattice's sites for the material the scene placed or a pristine remap refined; the
 // centroid of the members' for a merged particle), so a complete cell's members are exactly
 // 2^D of the finer level's and the merged mass is the coarser level's.
@@ -537,11 +537,11 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   comm.max(filled);
   for (std::size_t k = 0; k < f.size(); ++k) r.filled += filled[k] > 0 && remap[k] == 0;
   remap = std::move(filled);
-  auto step_of = [&](std::size_t k) {
-    const double size = f.leaf(k).size;
-    const int n = spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(size / spacing[k])));
-    return size / n;
+  // Leaf k's lattice: n sites per side, `step` apart.
+  auto sites_per_side = [&](std::size_t k) {
+    return spacing.empty() ? s.per_leaf : std::max(1, static_cast<int>(std::lround(f.leaf(k).size / spacing[k])));
   };
+  auto step_of = [&](std::size_t k) { return f.leaf(k).size / sites_per_side(k); };
   // Quiet material is merged (merged_by_initial_cell), one process only: a cell's members
   // may lie on two ranks, and the halo's kinds are not known here.
   const bool merge_quiet = !share.owns;
@@ -591,8 +591,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   std::uint64_t numbered = p.next_id;
   for (std::uint32_t k : remapped_leaves) {
     const auto& leaf = f.leaf(k);
-    const double step = step_of(k);
-    const int n = static_cast<int>(std::lround(leaf.size / step));
+    const int n = sites_per_side(k);
+    const double step = leaf.size / n;
     long sites = 1;
     for (int d = 0; d < D; ++d) sites *= n;
     const std::uint64_t first_id = numbered;
