@@ -118,8 +118,7 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
            COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:ignis> run
                    ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml --overwrite --out ${CMAKE_CURRENT_BINARY_DIR}/quiet_refused
                    --set resolution.mode=ahead --set resolution.coarsen_burnt=true)
-  set_tests_properties(quiet_material_refused_over_ranks PROPERTIES WILL_FAIL FALSE
-                       PASS_REGULAR_EXPRESSION "coarsens no quiet material \\(resolution.coarsen_burnt" PROCESSORS 2)
+  set_tests_properties(quiet_material_refused_over_ranks PROPERTIES PASS_REGULAR_EXPRESSION "coarsens no quiet material \\(resolution.coarsen_burnt" PROCESSORS 2)
   set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks open_domain_over_ranks
                        open_domain_over_ranks_3d open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()
