@@ -379,6 +379,26 @@ grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s
   return f;
 }
 
+// The Morton frame whose curve is the forest's (sph::CurveFrame): the brick's corner, cells
+// of its finest level, and bits for the trees' positions above them; p4est numbers a
+// brick's trees along the Morton curve of their positions, x fastest, as it numbers a
+// tree's quadrants (tested: CurveTest.TheForestsLeavesAreInItsFramesCurveOrder). Keys
+// hold 63 bits in 1D, 31 and 21 per axis in 2D and 3D: a deeper forest's finest cells share
+// keys, and its finest leaves are ordered by the frame's coarser cells.
+template <int D>
+sph::CurveFrame<D> curve_frame_of(const grid::Forest<D>& f) {
+  int tree_bits = 0;
+  for (int n : f.trees())
+    while ((1 << tree_bits) < n) ++tree_bits;
+  constexpr int most = D == 1 ? 63 : (D == 2 ? 31 : 21);
+  const int level = std::min(f.max_level(), most - tree_bits);
+  sph::CurveFrame<D> frame;
+  for (int k = 0; k < D; ++k) frame.lo[k] = f.lo()[k];
+  frame.inv_cell = std::ldexp(1.0, level) / f.tree_size();
+  frame.bits = tree_bits + level;
+  return frame;
+}
+
 // One part per leaf: a plain band predicate.
 template <int D>
 grid::Forest<D> forest_over(const sph::ParticleSet<D>& p, const AdaptSettings& s,

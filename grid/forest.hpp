@@ -51,6 +51,10 @@ class Forest {
   const std::vector<Face>& faces() const { return faces_; }
   int min_level() const { return min_level_; }
   int max_level() const { return max_level_; }
+  // The brick: its lower corner, the side of a tree, and the trees along each axis.
+  const std::array<double, D>& lo() const { return lo_; }
+  double tree_size() const { return tree_size_; }
+  const std::array<int, D>& trees() const { return trees_; }
 
   // Per leaf: +1 refine (below max_level), -1 coarsen (a whole family tagged -1, above
   // min_level), 0 keep; then 2:1 balance across faces, edges and corners (which only
@@ -68,6 +72,9 @@ class Forest {
   std::vector<Leaf<D>> leaves_;
   std::vector<Face> faces_;
   int min_level_, max_level_;
+  std::array<double, D> lo_;
+  double tree_size_;
+  std::array<int, D> trees_;
 };
 
 }  // namespace ignis::grid

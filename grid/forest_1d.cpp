@@ -36,7 +36,8 @@ void Forest<1>::refresh();
 template <>
 Forest<1>::Forest(const std::array<double, 1>& lo, double tree_size, const std::array<int, 1>& trees,
                   int min_level, int max_level)
-    : impl_(std::make_unique<Impl>()), min_level_(min_level), max_level_(max_level) {
+    : impl_(std::make_unique<Impl>()), min_level_(min_level), max_level_(max_level),
+      lo_(lo), tree_size_(tree_size), trees_(trees) {
   if (!(tree_size > 0) || trees[0] < 1 || min_level < 0 || max_level < min_level || max_level > 60)
     throw std::invalid_argument("grid::Forest<1>: needs tree_size > 0, trees >= 1, 0 <= min_level <= max_level <= 60");
   impl_->lo = lo[0];

@@ -109,7 +109,8 @@ void Forest<kD>::refresh();
 template <>
 Forest<kD>::Forest(const std::array<double, kD>& lo, double tree_size, const std::array<int, kD>& trees,
                    int min_level, int max_level)
-    : impl_(std::make_unique<Impl>()), min_level_(min_level), max_level_(max_level) {
+    : impl_(std::make_unique<Impl>()), min_level_(min_level), max_level_(max_level),
+      lo_(lo), tree_size_(tree_size), trees_(trees) {
   bool ok = tree_size > 0 && min_level >= 0 && max_level >= min_level && max_level <= P4EST_QMAXLEVEL;
   for (int t : trees) ok = ok && t >= 1;
   if (!ok)

@@ -333,13 +333,20 @@ std::uint64_t morton_key(const Eigen::Array<std::uint32_t, D, 1>& c, int bits) {
   return key;
 }
 
-// Reorders the real particles (no ghosts present) along a Morton curve, so that neighbours
-// in space are near in memory. Ties keep their order: the result is deterministic. Returns
-// the permutation: new particle i is old particle perm[i].
+// A frame of the Morton curve: integer cells of side 1 / inv_cell from `lo`, `bits` of
+// them per axis. Set to a forest's brick corner and finest cell (coupling::curve_frame_of),
+// its keys order points as the forest orders its leaves, so that each leaf's points are one
+// contiguous range: one order for the neighbour search and the bins.
 template <int D>
-std::vector<std::uint32_t> sort_along_curve(ParticleSet<D>& p) {
-  const std::size_t n = p.size();
-  if (n < 2) return std::vector<std::uint32_t>(n, 0u);
+struct CurveFrame {
+  Vec<D> lo;
+  double inv_cell;
+  int bits;
+};
+
+// The frame of the particles' own bounding cube, as many bits per axis as a key holds.
+template <int D>
+CurveFrame<D> bounding_frame(const ParticleSet<D>& p) {
   constexpr int bits = D == 1 ? 63 : (D == 2 ? 31 : 21);
   Vec<D> lo = p.x[0], hi = p.x[0];
   for (const auto& x : p.x) {
@@ -347,17 +354,34 @@ std::vector<std::uint32_t> sort_along_curve(ParticleSet<D>& p) {
     hi = hi.cwiseMax(x);
   }
   const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
-  const double scale = (std::ldexp(1.0, bits) - 1.0) / extent;
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    if constexpr (D == 1) {
-      key[a] = static_cast<std::uint64_t>((p.x[a][0] - lo[0]) * scale);
-    } else {
-      Eigen::Array<std::uint32_t, D, 1> c;
-      for (int k = 0; k < D; ++k) c[k] = static_cast<std::uint32_t>((p.x[a][k] - lo[k]) * scale);
-      key[a] = morton_key<D>(c, bits);
-    }
+  return {lo, (std::ldexp(1.0, bits) - 1.0) / extent, bits};
+}
+
+// x's key on the frame's curve; a point beyond the frame takes its nearest cell's.
+template <int D>
+std::uint64_t curve_key(const Vec<D>& x, const CurveFrame<D>& f) {
+  const double last = std::ldexp(1.0, f.bits) - 1.0;
+  const auto cell = [&](int k) { return std::clamp((x[k] - f.lo[k]) * f.inv_cell, 0.0, last); };
+  if constexpr (D == 1) {
+    return static_cast<std::uint64_t>(cell(0));
+  } else {
+    Eigen::Array<std::uint32_t, D, 1> c;
+    for (int k = 0; k < D; ++k) c[k] = static_cast<std::uint32_t>(cell(k));
+    return morton_key<D>(c, f.bits);
   }
+}
+
+// Reorders the real particles (no ghosts present) along a Morton curve, the frame's or
+// that of their bounding cube, so that neighbours in space are near in memory. Ties keep
+// their order: the result is deterministic. Returns the permutation: new particle i is old
+// particle perm[i].
+template <int D>
+std::vector<std::uint32_t> sort_along_curve(ParticleSet<D>& p, const CurveFrame<D>* frame = nullptr) {
+  const std::size_t n = p.size();
+  if (n < 2) return std::vector<std::uint32_t>(n, 0u);
+  const CurveFrame<D> f = frame ? *frame : bounding_frame(p);
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t a = 0; a < n; ++a) key[a] = curve_key<D>(p.x[a], f);
   std::vector<std::uint32_t> perm(n);
   std::iota(perm.begin(), perm.end(), 0u);
   std::stable_sort(perm.begin(), perm.end(),

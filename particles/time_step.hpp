@@ -33,6 +33,9 @@ struct HeldBack {
 
 template <int D>
 struct StepWorkspace {
+  // The curve the particles are sorted along: an adaptive run's forest's (its leaves' points
+  // then contiguous), or unset: the particles' bounding cube's.
+  std::optional<CurveFrame<D>> curve;
   NeighbourSearch<D> search;
   NeighbourList neighbours;
   Rates<D> rates;
@@ -175,7 +178,7 @@ template <int D, class Derive>
 void sort_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParams& prm,
                        const Boundaries<D>& bc, Derive&& derive) {
   p.drop_ghosts();
-  w.rest.follow(sort_along_curve(p));
+  w.rest.follow(sort_along_curve(p, w.curve ? &*w.curve : nullptr));
   w.steps_since_sort = 0;
   evaluate(p, w, prm, bc, derive);
 }
@@ -197,7 +200,7 @@ void reorder_and_evaluate(ParticleSet<D>& p, StepWorkspace<D>& w, const SphParam
     sort_and_evaluate(p, w, prm, bc, derive);
     return;
   }
-  w.rest.follow(sort_along_curve(p));
+  w.rest.follow(sort_along_curve(p, w.curve ? &*w.curve : nullptr));
   w.steps_since_sort = 0;
   const std::vector<double> P(p.P.begin(), p.P.begin() + static_cast<long>(p.n_real));
   const std::vector<double> c(p.c.begin(), p.c.begin() + static_cast<long>(p.n_real));

@@ -458,3 +458,60 @@ TEST(Adaptive, GridRemapConservesAndIsTheIdentityOnAUniformState) {
 }
 
 }  // namespace
+
+namespace {
+
+template <class T>
+class CurveTest : public ::testing::Test {};
+struct One { static constexpr int D = 1; };
+struct Two { static constexpr int D = 2; };
+struct Three { static constexpr int D = 3; };
+using Dimensions = ::testing::Types<One, Two, Three>;
+TYPED_TEST_SUITE(CurveTest, Dimensions);
+
+// Particles sorted along the forest's frame (coupling::curve_frame_of) are in the forest's
+// leaf order: binning them afterwards is the identity, each leaf's particles one range. A
+// brick of 3 x 2 x 3 trees (not a power of 2, whose tree order p4est embeds in 4 x 2 x 4)
+// off the origin, refined toward two points to its deepest level, and points all over it.
+TYPED_TEST(CurveTest, TheForestsLeavesAreInItsFramesCurveOrder) {
+  constexpr int D = TypeParam::D;
+  std::array<double, D> lo{}, near{}, far{};
+  std::array<int, D> trees{};
+  const int per[3] = {3, 2, 3};
+  for (int k = 0; k < D; ++k) {
+    trees[k] = per[k];
+    lo[k] = -0.7 + 0.4 * k;
+    near[k] = lo[k] + 0.26;
+    far[k] = lo[k] + 0.5 * per[k] - 0.13;
+  }
+  grid::Forest<D> f(lo, 0.5, trees, 1, 5);
+  for (const auto& point : {near, far})
+    for (int r = 0; r < 5; ++r) {
+      std::vector<int> tags(f.size(), 0);
+      tags[f.locate(point)] = 1;
+      f.adapt(tags);
+    }
+  ASSERT_EQ(f.leaf(f.locate(near)).level, 5);
+  std::mt19937 rng(11);
+  sph::ParticleSet<D> p;
+  p.resize(3000);
+  p.n_real = p.size();
+  for (auto& x : p.x)
+    for (int k = 0; k < D; ++k)
+      x[k] = std::uniform_real_distribution<double>(lo[k], lo[k] + 0.5 * per[k])(rng);
+  const sph::CurveFrame<D> frame = coupling::curve_frame_of(f);
+  sph::sort_along_curve(p, &frame);
+  const grid::Bins b = grid::bin_points<D>(f, coupling::points_of(p));
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) moved += b.order[i] != i;
+  EXPECT_EQ(moved, 0u);
+  // The bounding cube's curve is not the forest's: the same points sorted along it are not
+  // in leaf order (the test tells the two frames apart).
+  sph::sort_along_curve(p);
+  const grid::Bins own = grid::bin_points<D>(f, coupling::points_of(p));
+  moved = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) moved += own.order[i] != i;
+  if (D > 1) EXPECT_GT(moved, 0u);
+}
+
+}  // namespace

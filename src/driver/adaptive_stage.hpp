@@ -100,6 +100,7 @@ struct AdaptiveRegularisation : Stage<D> {
     const std::function<bool(const Parts&)> in_band = coupling::SeedBand<D>::in_band;
     const parallel::Comm& comm = sim.comm();
     const grid::Forest<D> forest = coupling::forest_over<D, 3>(p, settings, parts, in_band, comm);
+    sim.sort_along(coupling::curve_frame_of(forest));  // each leaf's particles contiguous from now on
     leaves = forest.leaves();
     const std::vector<int> banded = coupling::band_flags<D, 3>(forest, parts, in_band, comm);
     band.assign(banded.begin(), banded.end());

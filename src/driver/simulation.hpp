@@ -365,6 +365,8 @@ class Simulation {
   const MaterialTable& materials() const { return scene_.materials; }
   const sph::SphParams& params() const { return prm_; }
   const sph::StepWorkspace<D>& work() const { return work_; }
+  // The curve the particles are sorted along from the next sort (an adaptive stage's forest's).
+  void sort_along(const sph::CurveFrame<D>& frame) { work_.curve = frame; }
   const std::optional<Reaction>& reaction() const { return reaction_; }
   const parallel::Comm& comm() const { return comm_; }
   // The decomposition of a distributed run (null: serial).
