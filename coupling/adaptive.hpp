@@ -413,7 +413,9 @@ struct AdaptReport {
   TransferReport transfer;
   std::size_t leaves = 0, remapped_leaves = 0;
   std::size_t before = 0, after = 0, remapped = 0, created = 0;
-  std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves (mode e leaves them)
+  std::size_t stranded = 0;  // non-pristine particles in leaves finer than themselves
+  std::size_t split = 0;     // of those, the disturbed and seeds, split to their leaf's level (split_by_cube)
+  bool changed() const { return remapped > 0 || split > 0; }
   std::size_t filled = 0;    // empty leaves remapped because a remapped particle's cell reaches them
   // This rank's particles left as they were: new particle i < kept.size() is old kept[i];
   // the created ones follow them.
@@ -461,6 +463,43 @@ sph::ParticleSet<D> merged_by_initial_cell(const sph::ParticleSet<D>& old, const
     pairs.push_back({a, static_cast<std::int64_t>(it->second), 1.0});
   }
   for (std::size_t j = 0; j < fresh.size(); ++j) fresh.x[j] = centre[j] / mass[j];
+  fresh.n_real = fresh.size();
+  prepare_new_set(old, fresh);
+  apply_weights<D>(old, fresh, pairs, report, true);
+  return fresh;
+}
+
+// Disturbed material coarser than its leaf (a wave reached it before the band did) split to
+// the leaf's level; quiet material is left as it is until a wave reaches it (split in
+// the band and merged again outside it at each regularisation, coarsened products at a free
+// face churned to c^2 < 0, 1D). It may not go onto the leaf's lattice, which is exact only
+// at rest, so
+// old particle i becomes per_side[i]^D children on the lattice of its own cube (side
+// (m / rho)^(1/D)), each with an equal share of it (apply_weights: mass, momentum, energy
+// and m F to round-off; each child's state is its parent's, bit for bit, x0 displaced with
+// it) and h / per_side[i]. What the parent left unresolved stays so, but the waves that come
+// next meet particles of the leaf's spacing. Children are numbered from first_id on.
+template <int D>
+sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vector<int>& per_side,
+                                  std::uint64_t first_id, TransferReport& report) {
+  sph::ParticleSet<D> fresh;
+  std::vector<Weight> pairs;
+  for (std::uint32_t a = 0; a < old.n_real; ++a) {
+    const int n = per_side[a];
+    long children = 1;
+    for (int d = 0; d < D; ++d) children *= n;
+    const double side = std::pow(old.m[a] / old.rho[a], 1.0 / D);
+    for (long q = 0; q < children; ++q) {
+      const std::size_t j = fresh.size();
+      fresh.resize_storage(j + 1);
+      for (long d = 0, rest = q; d < D; ++d, rest /= n)
+        fresh.x[j][d] = old.x[a][d] + ((static_cast<double>(rest % n) + 0.5) / n - 0.5) * side;
+      fresh.h[j] = old.h[a] / n;
+      fresh.material[j] = old.material[a];
+      fresh.id[j] = first_id + j;
+      pairs.push_back({a, static_cast<std::int64_t>(j), 1.0 / static_cast<double>(children)});
+    }
+  }
   fresh.n_real = fresh.size();
   prepare_new_set(old, fresh);
   apply_weights<D>(old, fresh, pairs, report, true);
@@ -565,11 +604,16 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   // Quiet material is merged (merged_by_initial_cell), one process only: a cell's members
   // may lie on two ranks, and the halo's kinds are not known here.
   const bool merge_quiet = !share.owns;
-  std::vector<std::uint32_t> kept, remapped, remapped_leaves, merged, merged_leaf;
+  std::vector<std::uint32_t> kept, remapped, remapped_leaves, merged, merged_leaf, split;
+  std::vector<int> split_per_side;
   for (std::size_t k = 0; k < f.size(); ++k) {
+    const int level = f.leaf(k).level;
     for (std::uint32_t i = bins.start[k]; i < bins.start[k + 1]; ++i) {
       const std::uint32_t a = bins.order[i];
-      if (remap[k] == 0) kept.push_back(a);
+      if (remap[k] == 0 && (c.kind[a] == Kind::seed || c.kind[a] == Kind::disturbed) && c.level[a] < level) {
+        split.push_back(a);
+        split_per_side.push_back(1 << (level - c.level[a]));
+      } else if (remap[k] == 0) kept.push_back(a);
       else if (merge_quiet && c.kind[a] == Kind::quiet) {
         merged.push_back(a);
         merged_leaf.push_back(static_cast<std::uint32_t>(k));
@@ -579,7 +623,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   }
   r.remapped_leaves = remapped_leaves.size();
   r.remapped = static_cast<std::size_t>(comm.sum(static_cast<long>(remapped.size() + merged.size())));
-  if (r.remapped == 0) {
+  r.split = static_cast<std::size_t>(comm.sum(static_cast<long>(split.size())));
+  if (!r.changed()) {
     r.after = r.before;
     return r;
   }
@@ -648,6 +693,18 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     r.transfer.kinetic_to_heat += merge_report.kinetic_to_heat;
     if (fresh.n_real == 0) fresh = std::move(joined);
     else sph::append(fresh, joined);
+  }
+  // The children's ids: after every rank's sites, each rank's own range in rank order.
+  std::vector<double> children(static_cast<std::size_t>(comm.size()), 0.0);
+  for (int n : split_per_side) children[static_cast<std::size_t>(comm.rank())] += std::pow(n, D);
+  comm.sum(children);
+  std::uint64_t first_child = numbered;
+  for (int q = 0; q < comm.rank(); ++q) first_child += static_cast<std::uint64_t>(children[static_cast<std::size_t>(q)]);
+  for (double n : children) numbered += static_cast<std::uint64_t>(n);
+  if (!split.empty()) {
+    sph::ParticleSet<D> parts = split_by_cube(sph::subset(p, split), split_per_side, first_child, r.transfer);
+    if (fresh.n_real == 0) fresh = std::move(parts);
+    else sph::append(fresh, parts);
   }
   fresh.next_id = numbered;
   r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));

@@ -361,6 +361,51 @@ TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
   EXPECT_EQ(coupling::regularise_on<1>(f2, p, c2, s).remapped, 0u);
 }
 
+// Disturbed coarse material that the band reaches (a wave got there first) is split to its
+// leaf's level, never left coarse: on [0, 2.048) at the coarsest spacing, compressed and
+// moving, with a burning layer on [0.5, 0.6) that draws the band. Every particle ends at its
+// leaf's level; the children carry their parent's state bit for bit and its displacement
+// x - x0; mass, momentum, energy and m F are conserved to round-off; ids stay unique.
+TEST(Adaptive, DisturbedMaterialCoarserThanItsLeafIsSplitToItsLevel) {
+  auto s = settings_1d();
+  s.coarsen_burnt = false;
+  auto p = lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(2.048), 8e-3, 2.0);  // the coarsest spacing
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    p.rho[a] = 1.25;
+    p.m[a] = 1.25 * 8e-3;
+    p.v[a][0] = 0.2;
+    p.e[a] = 0.03;
+    p.P[a] = 2.0;
+    p.x0[a][0] = p.x[a][0] - 0.01;
+    if (p.x[a][0] > 0.5 && p.x[a][0] < 0.6) p.F[a] = 0.5;
+  }
+  const auto before = totals(p);
+  const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
+  const coupling::SeedBand<1> band(p, c, s.lead);
+  const auto f = coupling::forest_over<1>(p, s, [&](const grid::Leaf<1>& l) { return band.near(l); });
+  const std::uint64_t first_new = p.next_id;
+  const std::size_t n_before = p.n_real;
+  const auto r = coupling::regularise_on<1>(f, p, c, s);
+  ASSERT_GT(r.split, 0u);
+  EXPECT_EQ(r.split, r.stranded);
+  EXPECT_EQ(r.after, n_before - r.split + r.created);
+  expect_conserved<1>(before, totals(p), before.energy);
+  std::set<std::uint64_t> seen;
+  std::size_t children = 0;
+  for (std::size_t a = 0; a < p.n_real; ++a) {
+    EXPECT_TRUE(seen.insert(p.id[a]).second) << "id " << p.id[a] << " twice";
+    const int level = f.leaf(f.locate({p.x[a][0]})).level;
+    EXPECT_NEAR(p.m[a], 1.25 * s.spacing(level), 1e-15) << "at x = " << p.x[a][0];
+    EXPECT_EQ(p.rho[a], 1.25);
+    EXPECT_EQ(p.v[a][0], 0.2);
+    EXPECT_EQ(p.e[a], 0.03);
+    EXPECT_NEAR(p.x[a][0] - p.x0[a][0], 0.01, 1e-15);
+    EXPECT_NEAR(p.h[a], 2.0 * s.spacing(level), 1e-15);
+    children += p.id[a] >= first_new;
+  }
+  EXPECT_EQ(children, r.created);
+}
+
 // Pristine coarse material beside a moving flyer (a seed) is refined to the finest spacing
 // within the lead, exactly: the new particles sit on the scene's fine lattice with the rest
 // state and their own positions as x0.

@@ -117,23 +117,24 @@ struct AdaptiveRegularisation : Stage<D> {
       share.fill_halo = [&sim] { sim.fill_halo(); };
     }
     const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing, share);
-    if (r.remapped > 0) {
+    if (r.changed()) {
       return_stress_to_yield(p, sim.params(), first_new);
       if (evaluate) sim.reevaluate_keeping(r.kept);
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     log(fmt::format("regularised at step {}, t = {:.6g} us: {} leaves ({} in the band, lead {:.4g} um, reach {:.4g} um), "
                     "{} -> {} particles ({} remapped in {} leaves, {} created), {:.3e} of kinetic "
-                    "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf, {} empty leaves filled; {:.3g} s "
+                    "energy to heat, {} orphans, {} dropped, {} particles coarser than their leaf ({} split), {} empty leaves filled; {:.3g} s "
                     "({:.3g} s classifying, building the forest and, in mode grid, its h field{})",
                     sim.steps(), sim.time(), r.leaves, std::count(band.begin(), band.end(), 1), lead * 1e3, reach_distance() * 1e3, r.before, r.after,
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
-                    r.transfer.dropped, r.stranded, r.filled, dt, t_forest, clock.in_steps(dt)));
-    if (zoning == Zoning::ahead && r.stranded > 0)
-      log(fmt::format("warning: {} disturbed particles are coarser than their leaf: a wave reached coarse "
-                      "material before it was refined (refine more often: a smaller "
+                    r.transfer.dropped, r.stranded, r.split, r.filled, dt, t_forest, clock.in_steps(dt)));
+    if (zoning == Zoning::ahead && r.split > 0)
+      log(fmt::format("warning: {} disturbed particles were coarser than their leaf and were split to its "
+                      "level: a wave reached coarse material before it was refined, and what it did "
+                      "there is resolved at the coarse spacing (refine more often: a smaller "
                       "resolution.regularise_every; or resolution.mode = standard)",
-                      r.stranded));
+                      r.split));
   }
 
   // The last forest as a mesh of its leaves (lines, quadrilaterals, hexahedra) with each
