@@ -144,10 +144,10 @@ std::vector<KeySpec> make_schema() {
                "2 (unset: resolution.d_over_dx / 8, or / 4, / 2 where d/Delta < 8, < 4; zoned: / 4)"});
   s.push_back({"resolution.quiet_pressure_GPa", Type::number, std::nullopt, false, 0, 1e3, false, {},
                "grid, ahead: explosive not fully burnt, below this pressure in magnitude and "
-               "not compressing, is released (quiet: it may be coarsened; never refined again; "
-               "it grows at most G1 P^y, 0.37 /us at 1 GPa); the flyer never is; unset: 0, none "
-               "is (bench/RESULTS.md: at 1 GPa section 6.1.1 takes 4 % fewer particle-steps, and "
-               "released material a later wave reaches is left coarse)"});
+               "not compressing, is released (quiet: it may be coarsened, and is refined again "
+               "only when a wave reaches it, split to its leaf's level; it grows at most G1 P^y, "
+               "0.37 /us at 1 GPa); the flyer never is; unset: 0, none is (bench/RESULTS.md: at "
+               "1 and 2 GPa section 6.1.1 takes 1.4 and 2.4 % fewer particle-steps)"});
   s.push_back({"resolution.shock_indicator", Type::number, std::nullopt, false, 0, 100, true, {},
                "grid, ahead: the shock band: unburnt material seeds the refined band only where "
                "-h div v / c exceeds this (disturbed material below it neither draws the band nor "
