@@ -57,6 +57,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -478,10 +479,11 @@ sph::ParticleSet<D> merged_by_initial_cell(const sph::ParticleSet<D>& old, const
 // (m / rho)^(1/D)), each with an equal share of it (apply_weights: mass, momentum, energy
 // and m F to round-off; each child's state is its parent's, bit for bit, x0 displaced with
 // it) and h / per_side[i]. What the parent left unresolved stays so, but the waves that come
-// next meet particles of the leaf's spacing. Children are numbered from first_id on.
+// next meet particles of the leaf's spacing. Old particle i's children are numbered from
+// first_id[i] on.
 template <int D>
 sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vector<int>& per_side,
-                                  std::uint64_t first_id, TransferReport& report) {
+                                  const std::vector<std::uint64_t>& first_id, TransferReport& report) {
   sph::ParticleSet<D> fresh;
   std::vector<Weight> pairs;
   for (std::uint32_t a = 0; a < old.n_real; ++a) {
@@ -496,7 +498,7 @@ sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vec
         fresh.x[j][d] = old.x[a][d] + ((static_cast<double>(rest % n) + 0.5) / n - 0.5) * side;
       fresh.h[j] = old.h[a] / n;
       fresh.material[j] = old.material[a];
-      fresh.id[j] = first_id + j;
+      fresh.id[j] = first_id[a] + static_cast<std::uint64_t>(q);
       pairs.push_back({a, static_cast<std::int64_t>(j), 1.0 / static_cast<double>(children)});
     }
   }
@@ -694,13 +696,34 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     if (fresh.n_real == 0) fresh = std::move(joined);
     else sph::append(fresh, joined);
   }
-  // The children's ids: after every rank's sites, each rank's own range in rank order.
-  std::vector<double> children(static_cast<std::size_t>(comm.size()), 0.0);
-  for (int n : split_per_side) children[static_cast<std::size_t>(comm.rank())] += std::pow(n, D);
-  comm.sum(children);
-  std::uint64_t first_child = numbered;
-  for (int q = 0; q < comm.rank(); ++q) first_child += static_cast<std::uint64_t>(children[static_cast<std::size_t>(q)]);
-  for (double n : children) numbered += static_cast<std::uint64_t>(n);
+  // The children's ids after every rank's sites, numbered in the order of their parents' ids
+  // over all ranks: the same on any number of ranks, as the sites' are.
+  std::vector<std::uint64_t> first_child(split.size());
+  {
+    std::vector<double> per_rank(static_cast<std::size_t>(comm.size()), 0.0);
+    per_rank[static_cast<std::size_t>(comm.rank())] = static_cast<double>(split.size());
+    comm.sum(per_rank);
+    std::size_t offset = 0, total = 0;
+    for (int q = 0; q < comm.size(); ++q) {
+      if (q < comm.rank()) offset += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
+      total += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
+    }
+    std::vector<double> all(2 * total, 0.0);  // every split parent's id, then its children
+    for (std::size_t i = 0; i < split.size(); ++i) {
+      all[offset + i] = static_cast<double>(p.id[split[i]]);
+      all[total + offset + i] = std::pow(split_per_side[i], D);
+    }
+    comm.sum(all);
+    std::vector<std::size_t> by_id(total);
+    std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+    std::sort(by_id.begin(), by_id.end(), [&all](std::size_t a, std::size_t b) { return all[a] < all[b]; });
+    std::vector<std::uint64_t> first(total);
+    for (std::size_t j : by_id) {
+      first[j] = numbered;
+      numbered += static_cast<std::uint64_t>(all[total + j]);
+    }
+    for (std::size_t i = 0; i < split.size(); ++i) first_child[i] = first[offset + i];
+  }
   if (!split.empty()) {
     sph::ParticleSet<D> parts = split_by_cube(sph::subset(p, split), split_per_side, first_child, r.transfer);
     if (fresh.n_real == 0) fresh = std::move(parts);

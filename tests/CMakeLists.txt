@@ -100,6 +100,13 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml)
   add_test(NAME restart_over_ranks
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_over_ranks.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
+  # Mode ahead with a band too short for its waves: disturbed particles coarser than their
+  # leaf are split, and their children's ids are numbered by their parents' ids, the same on
+  # any number of ranks (rank order gave other ids and failed this).
+  add_test(NAME split_over_ranks
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
+                   ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml --expect-split resolution.mode=ahead
+                   resolution.regularise_every=100 resolution.lead_factor=0.05)
   # Section 6.2's moving domain over the ranks: the reserve, both buffers and the ledger.
   add_test(NAME open_domain_over_ranks
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/run_over_ranks.py $<TARGET_FILE:ignis>
@@ -119,6 +126,6 @@ if(IGNIS_WITH_MPI_TESTS AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/tests/decks/critical_2d.toml --overwrite --out ${CMAKE_CURRENT_BINARY_DIR}/quiet_refused
                    --set resolution.mode=ahead --set resolution.coarsen_burnt=true)
   set_tests_properties(quiet_material_refused_over_ranks PROPERTIES PASS_REGULAR_EXPRESSION "coarsens no quiet material \\(resolution.coarsen_burnt" PROCESSORS 2)
-  set_tests_properties(critical_over_ranks run_over_ranks restart_over_ranks open_domain_over_ranks
+  set_tests_properties(critical_over_ranks run_over_ranks split_over_ranks restart_over_ranks open_domain_over_ranks
                        open_domain_over_ranks_3d open_domain_restart_over_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()

@@ -10,7 +10,10 @@ short of one particle moves the gauges by 1e-3.
 With a moving domain (tests/decks/open_domain_2d.toml) the ledger of summary.json, and
 domain.csv to 1e-9 of each column's scale, agree too.
 
-  run_over_ranks.py IGNIS DECK [KEY=VALUE ...]   (the settings after the test's own)
+With --expect-split, the serial run must have split disturbed particles coarser than their
+leaf (mode ahead's split_by_cube, whose children's ids must not depend on the ranks).
+
+  run_over_ranks.py IGNIS DECK [--expect-split] [KEY=VALUE ...]   (the settings after the test's own)
 """
 import json
 import os
@@ -22,10 +25,12 @@ import h5py
 import numpy as np
 
 ignis, deck = sys.argv[1], sys.argv[2]
+expect_split = "--expect-split" in sys.argv[3:]
 MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", "2"]
 # The burn's smoothing on: it reads the other ranks' burnt F through the halo.
 SETS = ["output.snapshots=true", "output.snapshot_interval_us=0.02", "time.end_us=0.08",
-        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false", "reaction.smoothing=true"] + sys.argv[3:]
+        "flyer.strength=kapton_dupont", "reaction.stop_at_detonation=false", "reaction.smoothing=true"] + [
+            x for x in sys.argv[3:] if x != "--expect-split"]
 
 out = tempfile.mkdtemp(prefix="ignis_run_ranks.")
 
@@ -102,6 +107,11 @@ if os.path.exists(f"{a}/domain.csv"):
         check(err <= 1e-9, f"domain.csv: differs by {err:.3e} of a column's scale")
     check(sa["open_domain"]["releases"] > 0 and sa["open_domain"]["cuts"] > 0,
           "the moving domain neither released nor removed: the test sees neither")
+
+if expect_split:
+    import re
+    splits = [int(n) for n in re.findall(r"\((\d+) split\)", open(f"{a}/log.txt").read())]
+    check(sum(splits) > 0, "no particle was split: the test sees no split")
 
 files = sorted(f for f in os.listdir(f"{a}/snapshots") if f.endswith(".h5"))
 check(files == sorted(f for f in os.listdir(f"{b}/snapshots") if f.endswith(".h5")), "snapshot files")
