@@ -39,9 +39,11 @@
 // coarsened only if pristine or quiet. Pristine material goes onto the leaf's lattice (it is
 // at rest on the scene's lattice, so the remap is exact); quiet material, which moves, is
 // merged by the cells of its initial positions (merged_by_initial_cell), one process only.
-// No shocked or burning particle is ever remapped, and
-// released material is never refined again (a released Kapton flyer coarsened and refined
-// as waves crossed it grew a tensile instability at the seam, 1D, 200 um at 1.5 km/s).
+// No shocked or burning particle is ever remapped onto a lattice, and quiet material is
+// never refined while it is quiet (a released Kapton flyer coarsened and refined as waves
+// crossed it grew a tensile instability at the seam, 1D, 200 um at 1.5 km/s; the flyer is
+// never released now). What a wave reached while coarse is split to its leaf's level
+// (split_by_cube): the one refinement of moving material, each child its parent's state.
 //
 // In a distributed run (Sharing) every rank builds the same forest over the whole scene (the
 // extents and each pass's tags reduced over the ranks), agrees per leaf on what to remap (its
@@ -50,6 +52,7 @@
 // on every rank that sees it (the same sites around it), so each rank's sites take exactly
 // their shares, and mass, momentum, energy and m F are conserved over the ranks.
 #pragma once
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -470,32 +473,67 @@ sph::ParticleSet<D> merged_by_initial_cell(const sph::ParticleSet<D>& old, const
   return fresh;
 }
 
+// The deformation gradient dx/dx0 about particle a: the least-squares fit of its
+// neighbours' (same material; real, halo and images, as the lists index them) offsets
+// x_b - x_a to their initial ones x0_b - x0_a, scaled
+// so that its determinant is a's own volume over its initial one (`volume_ratio`). Where
+// there is nothing to fit (1D, no neighbour lists, too few neighbours) or the fit folds
+// (det <= 0), the isotropic volume_ratio^(1/D) I.
+template <int D>
+sph::Tensor<D> deformation_of(const sph::ParticleSet<D>& p, std::size_t a, const sph::NeighbourList* nl,
+                              double volume_ratio) {
+  const sph::Tensor<D> isotropic = std::pow(volume_ratio, 1.0 / D) * sph::Tensor<D>::Identity();
+  if (D == 1 || !nl || nl->particles() != p.n_real) return isotropic;
+  sph::Tensor<D> A = sph::Tensor<D>::Zero(), B = sph::Tensor<D>::Zero();
+  int count = 0;
+  for (std::uint32_t k = nl->offset[a]; k < nl->offset[a + 1]; ++k) {
+    const std::uint32_t b = nl->index[k];
+    if (b >= p.size() || p.material[b] != p.material[a]) continue;
+    const sph::Vec<D> d0 = p.x0[b] - p.x0[a], d = p.x[b] - p.x[a];
+    A += d0 * d0.transpose();
+    B += d * d0.transpose();
+    ++count;
+  }
+  if (count < 2 * D) return isotropic;
+  const double scale = std::pow(A.trace() / D, D);
+  if (!(A.determinant() > 1e-6 * scale)) return isotropic;
+  const sph::Tensor<D> fit = B * A.inverse();
+  const double det = fit.determinant();
+  if (!(det > 0)) return isotropic;
+  return std::pow(volume_ratio / det, 1.0 / D) * fit;
+}
+
 // Disturbed material coarser than its leaf (a wave reached it before the band did) split to
 // the leaf's level; quiet material is left as it is until a wave reaches it (split in
 // the band and merged again outside it at each regularisation, coarsened products at a free
 // face churned to c^2 < 0, 1D). It may not go onto the leaf's lattice, which is exact only
-// at rest, so
-// old particle i becomes per_side[i]^D children on the lattice of its own cube (side
-// (m / rho)^(1/D)), each with an equal share of it (apply_weights: mass, momentum, energy
-// and m F to round-off; each child's state is its parent's, bit for bit, x0 displaced with
-// it) and h / per_side[i]. What the parent left unresolved stays so, but the waves that come
-// next meet particles of the leaf's spacing. Old particle i's children are numbered from
-// first_id[i] on.
+// at rest. Old particle i becomes per_side[i]^D children on the lattice of its initial cube
+// (side initial_side[i], the spacing of its level), carried to where the flow took it by
+// its deformation J[i] (deformation_of): child x = x_i + J[i] d0 and x0 = x0_i + d0 for the
+// lattice's offsets d0, so a later merge by initial cell finds them on the initial lattice.
+// Each takes an equal share through apply_weights (mass, momentum, energy and m F to
+// round-off; the parent's v, rho, e, F and S) and h / per_side[i]. What the parent left
+// unresolved stays so, but the waves that come next meet particles of the leaf's spacing.
+// Old particle i's children are numbered from first_id[i] on.
 template <int D>
 sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vector<int>& per_side,
+                                  const std::vector<double>& initial_side, const std::vector<sph::Tensor<D>>& J,
                                   const std::vector<std::uint64_t>& first_id, TransferReport& report) {
   sph::ParticleSet<D> fresh;
   std::vector<Weight> pairs;
+  std::vector<sph::Vec<D>> offset;
   for (std::uint32_t a = 0; a < old.n_real; ++a) {
     const int n = per_side[a];
     long children = 1;
     for (int d = 0; d < D; ++d) children *= n;
-    const double side = std::pow(old.m[a] / old.rho[a], 1.0 / D);
     for (long q = 0; q < children; ++q) {
       const std::size_t j = fresh.size();
       fresh.resize_storage(j + 1);
+      sph::Vec<D> d0;
       for (long d = 0, rest = q; d < D; ++d, rest /= n)
-        fresh.x[j][d] = old.x[a][d] + ((static_cast<double>(rest % n) + 0.5) / n - 0.5) * side;
+        d0[d] = ((static_cast<double>(rest % n) + 0.5) / n - 0.5) * initial_side[a];
+      fresh.x[j] = old.x[a] + J[a] * d0;
+      offset.push_back(d0);
       fresh.h[j] = old.h[a] / n;
       fresh.material[j] = old.material[a];
       fresh.id[j] = first_id[a] + static_cast<std::uint64_t>(q);
@@ -505,17 +543,21 @@ sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vec
   fresh.n_real = fresh.size();
   prepare_new_set(old, fresh);
   apply_weights<D>(old, fresh, pairs, report, true);
+  for (const auto& w : pairs) fresh.x0[static_cast<std::size_t>(w.to)] = old.x0[w.from] + offset[static_cast<std::size_t>(w.to)];
   return fresh;
 }
 
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
-// particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing). Where anything
-// was remapped the ghosts are dropped and the caller re-evaluates; otherwise p is unchanged.
+// particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing); shocked,
+// burning or disturbed particles coarser than their leaf split (split_by_cube, shaped by the
+// last evaluation's `neighbours` where given). Where anything was remapped or split the
+// ghosts are dropped and the caller re-evaluates (AdaptReport::changed); otherwise p is
+// unchanged.
 // The report's figures are over all ranks of `share` (collective).
 template <int D>
 AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, const Classified<D>& c,
                           const AdaptSettings& s, const std::vector<double>& spacing = {},
-                          const Sharing<D>& share = {}) {
+                          const Sharing<D>& share = {}, const sph::NeighbourList* neighbours = nullptr) {
   const parallel::Comm& comm = share.comm;
   AdaptReport r;
   r.before = static_cast<std::size_t>(comm.sum(static_cast<long>(p.n_real)));
@@ -626,6 +668,15 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   r.remapped_leaves = remapped_leaves.size();
   r.remapped = static_cast<std::size_t>(comm.sum(static_cast<long>(remapped.size() + merged.size())));
   r.split = static_cast<std::size_t>(comm.sum(static_cast<long>(split.size())));
+  // The splits' shapes from the last evaluation's neighbours, while its halo and images are
+  // still those the lists index (fill_halo below replaces them).
+  std::vector<double> initial_side(split.size());
+  std::vector<sph::Tensor<D>> J(split.size());
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    const std::uint32_t a = split[i];
+    initial_side[i] = s.spacing(c.level[a]);
+    J[i] = deformation_of<D>(p, a, neighbours, p.m[a] / p.rho[a] / std::pow(initial_side[i], D));
+  }
   if (!r.changed()) {
     r.after = r.before;
     return r;
@@ -725,7 +776,8 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     for (std::size_t i = 0; i < split.size(); ++i) first_child[i] = first[offset + i];
   }
   if (!split.empty()) {
-    sph::ParticleSet<D> parts = split_by_cube(sph::subset(p, split), split_per_side, first_child, r.transfer);
+    TransferReport split_report;  // nothing to heat: each child has its parent's velocity
+    sph::ParticleSet<D> parts = split_by_cube(sph::subset(p, split), split_per_side, initial_side, J, first_child, split_report);
     if (fresh.n_real == 0) fresh = std::move(parts);
     else sph::append(fresh, parts);
   }

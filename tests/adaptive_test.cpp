@@ -362,22 +362,23 @@ TEST(Adaptive, AheadZoningTouchesNoSeedAndIsExactOnPristineMaterial) {
 }
 
 // Disturbed coarse material that the band reaches (a wave got there first) is split to its
-// leaf's level, never left coarse: on [0, 2.048) at the coarsest spacing, compressed and
-// moving, with a burning layer on [0.5, 0.6) that draws the band. Every particle ends at its
-// leaf's level; the children carry their parent's state bit for bit and its displacement
-// x - x0; mass, momentum, energy and m F are conserved to round-off; ids stay unique.
+// leaf's level, never left coarse: on [0, 2.048) at the coarsest spacing, compressed to
+// 1.25 rho0 and moving, with a burning layer on [0.5, 0.6) that draws the band. Every
+// particle ends at its leaf's level (its mass rho0 times the leaf's spacing); the children
+// carry their parent's state bit for bit; their x0 lie on the initial lattice of the
+// parent's cell and their positions at 1 / 1.25 of those offsets about the parent (its
+// compression); mass, momentum, energy and m F are conserved to round-off; ids unique.
 TEST(Adaptive, DisturbedMaterialCoarserThanItsLeafIsSplitToItsLevel) {
   auto s = settings_1d();
   s.coarsen_burnt = false;
   auto p = lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(2.048), 8e-3, 2.0);  // the coarsest spacing
   for (std::size_t a = 0; a < p.n_real; ++a) {
+    p.x[a][0] = 0.8 * p.x[a][0] + 0.01;  // compressed by 1.25 and displaced
     p.rho[a] = 1.25;
-    p.m[a] = 1.25 * 8e-3;
     p.v[a][0] = 0.2;
     p.e[a] = 0.03;
     p.P[a] = 2.0;
-    p.x0[a][0] = p.x[a][0] - 0.01;
-    if (p.x[a][0] > 0.5 && p.x[a][0] < 0.6) p.F[a] = 0.5;
+    if (p.x0[a][0] > 0.5 && p.x0[a][0] < 0.6) p.F[a] = 0.5;
   }
   const auto before = totals(p);
   const auto c = coupling::classify(p, coupling::pristine_state_of(lattice<1>(sph::Vec<1>(0.0), sph::Vec<1>(1.0), 1e-3, 2)), s);
@@ -395,15 +396,46 @@ TEST(Adaptive, DisturbedMaterialCoarserThanItsLeafIsSplitToItsLevel) {
   for (std::size_t a = 0; a < p.n_real; ++a) {
     EXPECT_TRUE(seen.insert(p.id[a]).second) << "id " << p.id[a] << " twice";
     const int level = f.leaf(f.locate({p.x[a][0]})).level;
-    EXPECT_NEAR(p.m[a], 1.25 * s.spacing(level), 1e-15) << "at x = " << p.x[a][0];
+    const double spacing = s.spacing(level);
+    EXPECT_NEAR(p.m[a], spacing, 1e-15) << "at x = " << p.x[a][0];
     EXPECT_EQ(p.rho[a], 1.25);
     EXPECT_EQ(p.v[a][0], 0.2);
     EXPECT_EQ(p.e[a], 0.03);
-    EXPECT_NEAR(p.x[a][0] - p.x0[a][0], 0.01, 1e-15);
-    EXPECT_NEAR(p.h[a], 2.0 * s.spacing(level), 1e-15);
+    EXPECT_NEAR(p.h[a], 2.0 * spacing, 1e-15);
+    // x0 on the scene's lattice of the particle's level: sites at (i + 1/2) spacing.
+    const double site = p.x0[a][0] / spacing - 0.5;
+    EXPECT_NEAR(site, std::round(site), 1e-9) << "x0 = " << p.x0[a][0];
+    EXPECT_NEAR(p.x[a][0], 0.8 * p.x0[a][0] + 0.01, 1e-12);
     children += p.id[a] >= first_new;
   }
   EXPECT_EQ(children, r.created);
+}
+
+// The deformation a split follows, fitted to the neighbours' initial and current offsets:
+// a 2D lattice compressed along x by 1.3 and sheared (x += 0.2 y) gives J = [[1/1.3, 0.2],
+// [0, 1]] exactly, scaled to the particle's own volume ratio; without neighbour lists, or
+// with too few neighbours, the isotropic volume_ratio^(1/2) I.
+TEST(Adaptive, TheSplitFollowsTheDeformationOfItsNeighbourhood) {
+  sph::ParticleSet<2> p;
+  p.resize(9);
+  p.n_real = 9;
+  sph::Tensor<2> J;
+  J << 1.0 / 1.3, 0.2, 0.0, 1.0;
+  for (int i = 0; i < 9; ++i) {
+    p.x0[i] = sph::Vec<2>(0.01 * (i % 3), 0.01 * (i / 3));
+    p.x[i] = J * p.x0[i] + sph::Vec<2>(0.5, -0.2);
+  }
+  sph::NeighbourList nl;
+  nl.offset.assign(10, 0);
+  for (std::uint32_t b = 0; b < 9; ++b)
+    if (b != 4) nl.index.push_back(b);
+  for (int a = 5; a < 10; ++a) nl.offset[a] = 8;  // particle 4, the centre, has the eight
+  const double ratio = 1.0 / 1.3;
+  const sph::Tensor<2> fit = coupling::deformation_of<2>(p, 4, &nl, ratio);
+  EXPECT_NEAR((fit - J).norm(), 0.0, 1e-12);
+  const sph::Tensor<2> iso = coupling::deformation_of<2>(p, 4, nullptr, ratio);
+  EXPECT_NEAR((iso - std::sqrt(ratio) * sph::Tensor<2>::Identity()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((coupling::deformation_of<2>(p, 0, &nl, ratio) - iso).norm(), 0.0, 1e-15);  // no neighbours
 }
 
 // Pristine coarse material beside a moving flyer (a seed) is refined to the finest spacing

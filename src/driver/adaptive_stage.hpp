@@ -116,7 +116,7 @@ struct AdaptiveRegularisation : Stage<D> {
       share.owns = [&sim](const sph::Vec<D>& x) { return sim.owns(x); };
       share.fill_halo = [&sim] { sim.fill_halo(); };
     }
-    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing, share);
+    const coupling::AdaptReport r = coupling::regularise_on<D>(forest, p, c, settings, spacing, share, &sim.work().neighbours);
     if (r.changed()) {
       return_stress_to_yield(p, sim.params(), first_new);
       if (evaluate) sim.reevaluate_keeping(r.kept);
@@ -130,7 +130,7 @@ struct AdaptiveRegularisation : Stage<D> {
                     r.remapped, r.remapped_leaves, r.created, r.transfer.kinetic_to_heat, r.transfer.orphans,
                     r.transfer.dropped, r.stranded, r.split, r.filled, dt, t_forest, clock.in_steps(dt)));
     if (zoning == Zoning::ahead && r.split > 0)
-      log(fmt::format("warning: {} disturbed particles were coarser than their leaf and were split to its "
+      log(fmt::format("warning: {} shocked, burning or disturbed particles were coarser than their leaf and were split to its "
                       "level: a wave reached coarse material before it was refined, and what it did "
                       "there is resolved at the coarse spacing (refine more often: a smaller "
                       "resolution.regularise_every; or resolution.mode = standard)",

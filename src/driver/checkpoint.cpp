@@ -17,7 +17,7 @@ namespace ignis {
 namespace {
 
 // 3: the particle set gained the stretch of the spacing rule (ParticleSet::stretch).
-constexpr const char* kMagic = "ignis checkpoint 5\n";
+constexpr const char* kMagic = "ignis checkpoint 6\n";
 
 // The first line where two deck echoes differ (they are printed one key per line).
 std::string first_difference(const std::string& a, const std::string& b) {

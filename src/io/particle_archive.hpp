@@ -49,6 +49,14 @@ template <int D>
 void archive(io::Archive& a, StepWorkspace<D>& w) {
   a & w.rates & w.neighbours & w.rest & w.dalpha & w.dlambda & w.search.order;
   a & w.sort_interval & w.steps_since_sort & w.since_last_evaluation & w.held_back;
+  bool curve = w.curve.has_value();  // an adaptive run's forest's, so that a restart sorts alike
+  a & curve;
+  if (a.is_loading()) w.curve.reset();
+  if (curve) {
+    if (!w.curve) w.curve.emplace();
+    for (int k = 0; k < D; ++k) a & w.curve->lo[k];
+    a & w.curve->inv_cell & w.curve->bits;
+  }
 }
 
 }  // namespace ignis::sph
