@@ -81,6 +81,13 @@ ignis_test(pair_terms_test ignis_particles)
 ignis_test(output_test ignis_core)
 ignis_ranks_test(snapshot_mpi_test ignis_core)
 add_test(NAME restart_after_kill COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_after_kill.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
+# 2D in mode ahead, regularised less often than the periodic sort: the restarted run sorts
+# along the forest's curve as the uninterrupted one (without it in the checkpoint, the gauges
+# and the snapshots after the restart differed).
+add_test(NAME restart_after_kill_ahead_2d
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/restart_after_kill.sh $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR}
+                 tests/decks/critical_2d.toml resolution.mode=ahead resolution.regularise_every=150
+                 time.end_us=0.2 output.snapshots=true output.snapshot_interval_us=0.02)
 add_test(NAME xdmf_readers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/xdmf_readers.py $<TARGET_FILE:ignis> ${PROJECT_SOURCE_DIR})
 ignis_test(sweep_test ignis_core)
 target_compile_definitions(sweep_test PRIVATE IGNIS_BINARY="$<TARGET_FILE:ignis>"

@@ -2,14 +2,20 @@
 # A run killed with SIGKILL mid-way keeps its gauges and snapshots up to then, and
 # `ignis run DECK --restart DIR` continues it to files equal, byte for byte, to those of the
 # same run never stopped (all but log.txt and summary.json, which hold wall times).
-# Usage: restart_after_kill.sh IGNIS_BINARY SOURCE_DIR
+# Usage: restart_after_kill.sh IGNIS_BINARY SOURCE_DIR [DECK KEY=VALUE ...]
+# (DECK relative to SOURCE_DIR, with its own settings instead of the 1D inert run's)
 set -euo pipefail
 ignis=$1
 deck=$2/examples/1d/flyer_inert.toml
+sets=(--set resolution.d_over_dx=80 --set time.end_us=0.4 --set output.snapshot_interval_us=0.02)
+if [ $# -ge 3 ]; then
+  deck=$2/$3
+  sets=()
+  for kv in "${@:4}"; do sets+=(--set "$kv"); done
+fi
+sets+=(--set threads=1 --set output.checkpoint_interval_s=0.2)
 work=$(mktemp -d /tmp/ignis_restart_kill.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-sets=(--set resolution.d_over_dx=80 --set time.end_us=0.4 --set output.snapshot_interval_us=0.02
-      --set threads=1 --set output.checkpoint_interval_s=0.2)
 
 "$ignis" run "$deck" --out "$work/whole" "${sets[@]}" 2>/dev/null >/dev/null
 
