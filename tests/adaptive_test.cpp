@@ -11,6 +11,7 @@
 #include <set>
 
 #include "coupling/adaptive.hpp"
+#include "tests/dimensions.hpp"
 
 using namespace ignis;
 
@@ -540,11 +541,7 @@ namespace {
 
 template <class T>
 class CurveTest : public ::testing::Test {};
-struct One { static constexpr int D = 1; };
-struct Two { static constexpr int D = 2; };
-struct Three { static constexpr int D = 3; };
-using Dimensions = ::testing::Types<One, Two, Three>;
-TYPED_TEST_SUITE(CurveTest, Dimensions);
+TYPED_TEST_SUITE(CurveTest, test::AllDimensions);
 
 // Particles sorted along the forest's frame (coupling::curve_frame_of) are in the forest's
 // leaf order: binning them afterwards is the identity, each leaf's particles one range. A

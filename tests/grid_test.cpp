@@ -7,6 +7,7 @@
 #include <random>
 
 #include "grid/forest.hpp"
+#include "tests/dimensions.hpp"
 
 using namespace ignis::grid;
 
@@ -36,11 +37,7 @@ void refine_toward(Forest<D>& f, const std::array<double, D>& point, int times) 
 
 template <class T>
 class ForestTest : public ::testing::Test {};
-struct One { static constexpr int D = 1; };
-struct Two { static constexpr int D = 2; };
-struct Three { static constexpr int D = 3; };
-using Dimensions = ::testing::Types<One, Two, Three>;
-TYPED_TEST_SUITE(ForestTest, Dimensions);
+TYPED_TEST_SUITE(ForestTest, ignis::test::AllDimensions);
 
 // A brick of 3 x 2 x 1 trees at level L: 6 2^(L D) leaves; interior faces along axis k:
 // (N_k - 1) prod_{j != k} N_j with N = trees 2^L per axis.
