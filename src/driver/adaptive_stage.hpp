@@ -100,10 +100,11 @@ struct AdaptiveRegularisation : Stage<D> {
     const std::function<bool(const Parts&)> in_band = coupling::SeedBand<D>::in_band;
     const parallel::Comm& comm = sim.comm();
     const grid::Forest<D> forest = coupling::forest_over<D, 3>(p, settings, parts, in_band, comm);
-    // Each leaf's particles contiguous from now on. A 1D forest's curve is the order of x,
-    // which the bounding cube's curve is too, and without clamping the particles that leave
-    // the brick before the next regularisation.
-    if constexpr (D > 1) sim.sort_along(coupling::curve_frame_of(forest));
+    // Each leaf's particles contiguous from now on, until the next regularisation renews
+    // the forest. A 1D forest's curve is the order of x, which the bounding cube's curve is
+    // too, without clamping the particles that leave the brick; mode zoned's one forest
+    // would stand for the whole run while the particles leave it.
+    if (D > 1 && zoning != Zoning::zoned) sim.sort_along(coupling::curve_frame_of(forest));
     leaves = forest.leaves();
     const std::vector<int> banded = coupling::band_flags<D, 3>(forest, parts, in_band, comm);
     band.assign(banded.begin(), banded.end());
