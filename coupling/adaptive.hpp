@@ -547,6 +547,38 @@ sph::ParticleSet<D> split_by_cube(const sph::ParticleSet<D>& old, const std::vec
   return fresh;
 }
 
+// The first id of each of this rank's parents' children (count[i] of parent id[i]), from
+// `numbered` on, in the order of the parents' ids over all ranks: the same on any number of
+// ranks, as the lattice sites' are (numbering in rank order gave a distributed run other ids
+// than the serial one). Collective; `numbered` ends past every rank's children.
+inline std::vector<std::uint64_t> numbered_by_parent(const parallel::Comm& comm, const std::vector<std::uint64_t>& id,
+                                                     const std::vector<std::uint64_t>& count, std::uint64_t& numbered) {
+  std::vector<double> per_rank(static_cast<std::size_t>(comm.size()), 0.0);
+  per_rank[static_cast<std::size_t>(comm.rank())] = static_cast<double>(id.size());
+  comm.sum(per_rank);
+  std::size_t offset = 0, total = 0;
+  for (int q = 0; q < comm.size(); ++q) {
+    if (q < comm.rank()) offset += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
+    total += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
+  }
+  std::vector<double> all(2 * total, 0.0);  // every rank's parents' ids, then their counts
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    all[offset + i] = static_cast<double>(id[i]);
+    all[total + offset + i] = static_cast<double>(count[i]);
+  }
+  comm.sum(all);
+  std::vector<std::size_t> by_id(total);
+  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+  std::sort(by_id.begin(), by_id.end(), [&all](std::size_t a, std::size_t b) { return all[a] < all[b]; });
+  std::vector<std::uint64_t> first(total);
+  for (std::size_t j : by_id) {
+    first[j] = numbered;
+    numbered += static_cast<std::uint64_t>(all[total + j]);
+  }
+  return std::vector<std::uint64_t>(first.begin() + static_cast<long>(offset),
+                                    first.begin() + static_cast<long>(offset + id.size()));
+}
+
 // p's real particles re-zoned on the forest (the rules at the top of this file), the new
 // particles of leaf k `spacing[k]` apart (empty: the leaf's level's spacing); shocked,
 // burning or disturbed particles coarser than their leaf split (split_by_cube, shaped by the
@@ -736,6 +768,11 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
   }
   fresh.n_real = fresh.size();
   if (old.n_real > 0) r.transfer = transfer_by_overlap<D>(old, fresh, cells, own_old, true);
+  // More new particles after the sites (an empty set takes theirs whole, optional fields too).
+  auto join = [&fresh](sph::ParticleSet<D>&& more) {
+    if (fresh.n_real == 0) fresh = std::move(more);
+    else sph::append(fresh, more);
+  };
   keep_own_sites(share, old, own_old, fresh, r.transfer);
   if (!merged.empty()) {
     std::vector<double> merge_step(merged.size());
@@ -744,42 +781,18 @@ AdaptReport regularise_on(const grid::Forest<D>& f, sph::ParticleSet<D>& p, cons
     TransferReport merge_report;
     sph::ParticleSet<D> joined = merged_by_initial_cell(quiet, merged_leaf, merge_step, s.h_over_dx, numbered, merge_report);
     r.transfer.kinetic_to_heat += merge_report.kinetic_to_heat;
-    if (fresh.n_real == 0) fresh = std::move(joined);
-    else sph::append(fresh, joined);
+    join(std::move(joined));
   }
-  // The children's ids after every rank's sites, numbered in the order of their parents' ids
-  // over all ranks: the same on any number of ranks, as the sites' are.
-  std::vector<std::uint64_t> first_child(split.size());
-  {
-    std::vector<double> per_rank(static_cast<std::size_t>(comm.size()), 0.0);
-    per_rank[static_cast<std::size_t>(comm.rank())] = static_cast<double>(split.size());
-    comm.sum(per_rank);
-    std::size_t offset = 0, total = 0;
-    for (int q = 0; q < comm.size(); ++q) {
-      if (q < comm.rank()) offset += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
-      total += static_cast<std::size_t>(per_rank[static_cast<std::size_t>(q)]);
-    }
-    std::vector<double> all(2 * total, 0.0);  // every split parent's id, then its children
-    for (std::size_t i = 0; i < split.size(); ++i) {
-      all[offset + i] = static_cast<double>(p.id[split[i]]);
-      all[total + offset + i] = std::pow(split_per_side[i], D);
-    }
-    comm.sum(all);
-    std::vector<std::size_t> by_id(total);
-    std::iota(by_id.begin(), by_id.end(), std::size_t{0});
-    std::sort(by_id.begin(), by_id.end(), [&all](std::size_t a, std::size_t b) { return all[a] < all[b]; });
-    std::vector<std::uint64_t> first(total);
-    for (std::size_t j : by_id) {
-      first[j] = numbered;
-      numbered += static_cast<std::uint64_t>(all[total + j]);
-    }
-    for (std::size_t i = 0; i < split.size(); ++i) first_child[i] = first[offset + i];
+  std::vector<std::uint64_t> split_counts(split.size()), split_ids(split.size());
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    split_ids[i] = p.id[split[i]];
+    split_counts[i] = static_cast<std::uint64_t>(std::pow(split_per_side[i], D));
   }
+  const std::vector<std::uint64_t> first_child = numbered_by_parent(comm, split_ids, split_counts, numbered);
   if (!split.empty()) {
     TransferReport split_report;  // nothing to heat: each child has its parent's velocity
     sph::ParticleSet<D> parts = split_by_cube(sph::subset(p, split), split_per_side, initial_side, J, first_child, split_report);
-    if (fresh.n_real == 0) fresh = std::move(parts);
-    else sph::append(fresh, parts);
+    join(std::move(parts));
   }
   fresh.next_id = numbered;
   r.created = static_cast<std::size_t>(comm.sum(static_cast<long>(fresh.n_real)));

@@ -585,7 +585,9 @@ TYPED_TEST(CurveTest, TheForestsLeavesAreInItsFramesCurveOrder) {
   const grid::Bins own = grid::bin_points<D>(f, coupling::points_of(p));
   moved = 0;
   for (std::size_t i = 0; i < p.size(); ++i) moved += own.order[i] != i;
-  if (D > 1) EXPECT_GT(moved, 0u);
+  if (D > 1) {
+    EXPECT_GT(moved, 0u);
+  }
 }
 
 }  // namespace
