@@ -16,7 +16,8 @@
 namespace ignis {
 namespace {
 
-// 3: the particle set gained the stretch of the spacing rule (ParticleSet::stretch).
+// 3: the particle set gained the stretch of the spacing rule (ParticleSet::stretch); 6: the
+// step keeps the curve it sorts along (StepWorkspace::curve, an adaptive run's forest's).
 constexpr const char* kMagic = "ignis checkpoint 6\n";
 
 // The first line where two deck echoes differ (they are printed one key per line).
